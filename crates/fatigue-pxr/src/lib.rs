@@ -1,1 +1,27 @@
-//! placeholder
+//! The bridge to Pixar's USD: the only crate in the workspace that talks to `pxr`.
+//!
+//! Last stage of the pipeline (files -> signals -> physiology -> rig -> **usd**).
+//! It reaches whatever `pxr` is importable by the running Python (usd-core by default,
+//! a DCC's own USD inside Houdini/Maya/Blender) through pyo3, and offers two things:
+//!
+//! * authoring through the Sdf API ([`Layer`], [`Value`]): prim and attribute specs,
+//!   metadata, time samples passed to Vt as whole numpy buffers (never one Python
+//!   object per element), saved to a temporary name and renamed;
+//! * reading a base asset as a composed stage into plain Rust structs
+//!   ([`read_character`] -> [`fatigue_rig::Character`]).
+
+mod error;
+mod layer;
+mod python;
+mod read;
+pub mod schema;
+mod value;
+
+pub use error::PxrError;
+pub use layer::{AttrOptions, Layer, LayerMetadata, Specifier, Variability};
+pub use python::{with_pxr, Pxr};
+pub use read::{read_character, read_stage_summary, StageSummary};
+pub use value::Value;
+
+/// Release the GIL (or stay detached) while pure-Rust work runs.
+pub use python::detached;
