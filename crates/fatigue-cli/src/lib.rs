@@ -1,1 +1,139 @@
-//! placeholder
+//! The `fatigue-usd` command tree. [`run`] is the whole CLI as a function: the Rust binary
+//! and the wheel's console script (through `fatigue_usd._native.main`) both call it.
+//!
+//! Exit codes: 0 ok, 1 a check failed (diff found differences, validate found errors),
+//! 2 usage or input error (the message names the file and the place).
+
+mod commands;
+mod config;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_CHECK_FAILED: i32 = 1;
+pub const EXIT_INPUT: i32 = 2;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "fatigue-usd",
+    version,
+    about = "Biosignals to USD layers that make a character breathe, flush and sweat (Kider et al. 2011).",
+    long_about = None,
+    args_override_self = true,
+    after_help = "Start with:  fatigue-usd demo --out shot   then open shot/shot.usda in usdview.\n\
+                  Exit codes: 0 ok, 1 a check failed, 2 usage or input error."
+)]
+pub struct Cli {
+    /// Print nothing but errors.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// More detail (warnings in full, timings).
+    #[arg(long, short, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
+    /// Read flags from a TOML file (keys are flag names; a [author]-style table per
+    /// subcommand, or top-level keys for all). Flags on the command line win.
+    #[arg(long, global = true, value_name = "TOML")]
+    pub config: Option<PathBuf>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    Author(commands::author::AuthorArgs),
+    Demo(commands::demo::DemoArgs),
+    Synth(commands::synth::SynthArgs),
+    Features(commands::features::FeaturesArgs),
+    Character(commands::character::CharacterArgs),
+    Inspect(commands::inspect::InspectArgs),
+    Diff(commands::diff::DiffArgs),
+    Validate(commands::validate::ValidateArgs),
+}
+
+/// How chatty a command may be.
+#[derive(Debug, Clone, Copy)]
+pub struct Verbosity {
+    pub quiet: bool,
+    pub verbose: u8,
+}
+
+impl Verbosity {
+    pub fn progress(&self) -> bool {
+        !self.quiet
+    }
+}
+
+/// A failed command: the exit code and one message line (plus optional hint lines).
+#[derive(Debug)]
+pub struct Failure {
+    pub code: i32,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn input(message: impl Into<String>) -> Self {
+        Failure { code: EXIT_INPUT, message: message.into() }
+    }
+}
+
+impl<E: std::fmt::Display> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::input(e.to_string())
+    }
+}
+
+/// Run the command line `argv` (program name first). Returns the exit code.
+pub fn run(argv: Vec<String>) -> i32 {
+    let argv = match config::apply(argv) {
+        Ok(a) => a,
+        Err(message) => {
+            eprintln!("fatigue-usd: error: {message}");
+            return EXIT_INPUT;
+        }
+    };
+    let cli = match Cli::try_parse_from(&argv) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_INPUT } else { EXIT_OK };
+            let _ = e.print();
+            return code;
+        }
+    };
+    install_interrupt_cleanup();
+    let verbosity = Verbosity { quiet: cli.quiet, verbose: cli.verbose };
+    let result = match cli.command {
+        Command::Author(a) => commands::author::run(a, verbosity),
+        Command::Demo(a) => commands::demo::run(a, verbosity),
+        Command::Synth(a) => commands::synth::run(a, verbosity),
+        Command::Features(a) => commands::features::run(a, verbosity),
+        Command::Character(a) => commands::character::run(a, verbosity),
+        Command::Inspect(a) => commands::inspect::run(a, verbosity),
+        Command::Diff(a) => commands::diff::run(a, verbosity),
+        Command::Validate(a) => commands::validate::run(a, verbosity),
+    };
+    match result {
+        Ok(code) => code,
+        Err(f) => {
+            let mut lines = f.message.lines();
+            eprintln!("fatigue-usd: error: {}", lines.next().unwrap_or(""));
+            for l in lines {
+                eprintln!("  {l}");
+            }
+            f.code
+        }
+    }
+}
+
+/// On SIGINT/SIGTERM remove the staging folders, so an interrupted run leaves nothing
+/// half-written in --out, then exit 130 like a shell would.
+fn install_interrupt_cleanup() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| {
+            fatigue_author::output::remove_all_staging();
+            eprintln!("fatigue-usd: interrupted; nothing was written to --out");
+            std::process::exit(130);
+        });
+    });
+}

@@ -39,8 +39,12 @@ pub struct FrameParams {
     pub nostril_flare: Vec<f32>,
     /// Exertion index 0..1.
     pub exertion: Vec<f32>,
+    /// Tidal volume of the breath under way, litres (drives the face weights).
+    pub tidal_volume_l: Vec<f32>,
     /// Parameter name -> provenance ("lung_volume_l" -> measured, ...).
     pub provenance: Vec<(String, Provenance)>,
+    /// One line per parameter that had to be estimated or neutralized, and why.
+    pub warnings: Vec<String>,
 }
 
 impl FrameParams {
@@ -49,5 +53,12 @@ impl FrameParams {
     }
     pub fn time_of(&self, frame: usize) -> f64 {
         self.start_s + frame as f64 / self.fps
+    }
+    /// Where a parameter came from; `None` for a name that is not a parameter.
+    pub fn provenance_of(&self, parameter: &str) -> Option<Provenance> {
+        self.provenance
+            .iter()
+            .find(|(name, _)| name == parameter)
+            .map(|(_, p)| *p)
     }
 }

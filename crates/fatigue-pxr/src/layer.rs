@@ -169,6 +169,17 @@ impl<'py> Layer<'py> {
         Ok(())
     }
 
+    /// An `over` at `path` unless this layer already has a spec there (whose specifier
+    /// and type are then kept): for adding opinions to prims of unknown origin.
+    pub fn over(&self, pxr: &Pxr<'py>, path: &str) -> Result<(), PxrError> {
+        let sdf_path = self.path_of(pxr, path)?;
+        let existing = self.pxr_layer.call_method1("GetPrimAtPath", (sdf_path,)).context(|| format!("finding prim {path}"))?;
+        if existing.is_none() {
+            self.prim(pxr, path, Specifier::Over, None)?;
+        }
+        Ok(())
+    }
+
     fn prim_spec(&self, pxr: &Pxr<'py>, path: &str) -> Result<Bound<'py, PyAny>, PxrError> {
         let sdf_path = self.path_of(pxr, path)?;
         let spec = self.pxr_layer.call_method1("GetPrimAtPath", (sdf_path,)).context(|| format!("finding prim {path}"))?;
@@ -285,6 +296,19 @@ impl<'py> Layer<'py> {
         Ok(())
     }
 
+    /// An attribute connection (`inputs:roughness.connect = </Mat/Reader.outputs:result>`).
+    pub fn connect(&self, pxr: &Pxr<'py>, prim: &str, name: &str, source: &str) -> Result<(), PxrError> {
+        let ctx = || format!("{prim}.{name}: connecting to {source}");
+        let path = self.path_of(pxr, &format!("{prim}.{name}"))?;
+        let attr = self.pxr_layer.call_method1("GetAttributeAtPath", (path,)).context(ctx)?;
+        if attr.is_none() {
+            return Err(PxrError::Python { context: ctx(), message: "attribute spec not authored".into() });
+        }
+        let list = PyList::new(pxr.py, [self.path_of(pxr, source)?]).context(ctx)?;
+        attr.getattr("connectionPathList").and_then(|l| l.setattr("explicitItems", list)).context(ctx)?;
+        Ok(())
+    }
+
     /// The layer as usda text (Sdf.Layer.ExportToString: the usdcat of usd-core).
     pub fn export_to_string(&self) -> Result<String, PxrError> {
         self.pxr_layer.call_method0("ExportToString").and_then(|s| s.extract()).context(|| "exporting layer to text".into())
@@ -352,9 +376,15 @@ pub(crate) fn json_to_python<'py>(pxr: &Pxr<'py>, value: &serde_json::Value) -> 
         },
         serde_json::Value::String(s) => s.into_pyobject(py).context(ctx)?.into_any(),
         serde_json::Value::Array(items) => {
-            // VtDictionary wants homogeneous arrays; strings are the common case (file lists).
-            let converted: Vec<Bound<'py, PyAny>> = items.iter().map(|v| json_to_python(pxr, v)).collect::<Result<_, _>>()?;
-            PyList::new(py, converted).context(ctx)?.into_any()
+            // VtDictionary holds typed arrays: strings as Vt.StringArray, numbers as
+            // Vt.DoubleArray (a Python list would become an unreadable vector<VtValue>).
+            if items.iter().all(|v| v.is_number()) && !items.is_empty() {
+                let values: Vec<f64> = items.iter().filter_map(|v| v.as_f64()).collect();
+                pxr.vt.getattr("DoubleArray").and_then(|t| t.call1((values,))).context(ctx)?
+            } else {
+                let values: Vec<String> = items.iter().map(|v| v.as_str().map(str::to_string).unwrap_or_else(|| v.to_string())).collect();
+                pxr.vt.getattr("StringArray").and_then(|t| t.call1((values,))).context(ctx)?
+            }
         }
         serde_json::Value::Object(map) => {
             let dict = PyDict::new(py);

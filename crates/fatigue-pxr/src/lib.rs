@@ -10,17 +10,21 @@
 //! * reading a base asset as a composed stage into plain Rust structs
 //!   ([`read_character`] -> [`fatigue_rig::Character`]).
 
+mod diff;
 mod error;
 mod layer;
 mod python;
 mod read;
 pub mod schema;
+mod validate;
 mod value;
 
+pub use diff::{diff_layers, Difference};
 pub use error::PxrError;
 pub use layer::{AttrOptions, Layer, LayerMetadata, Specifier, Variability};
 pub use python::{with_pxr, Pxr};
-pub use read::{read_character, read_stage_summary, StageSummary};
+pub use read::{read_character, read_preview_surfaces, read_stage_summary, PreviewSurface, StageSummary};
+pub use validate::{validate_shot, Finding, ValidationReport, GENERATOR, GENERATOR_KEY};
 pub use value::Value;
 
 /// Release the GIL (or stay detached) while pure-Rust work runs.

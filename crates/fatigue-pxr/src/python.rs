@@ -60,7 +60,11 @@ pub fn detached<T: Send>(py: Python<'_>, f: impl Send + FnOnce() -> T) -> T {
 }
 
 fn add_venv_site_packages(py: Python<'_>) {
-    let venv = std::env::var_os("VIRTUAL_ENV").or_else(|| std::env::var_os("FATIGUE_USD_VENV"));
+    // VIRTUAL_ENV (an activated venv), else FATIGUE_USD_VENV at run time (cargo run/test),
+    // else the venv this binary was built against (dev builds only: .cargo/config.toml).
+    let venv = std::env::var_os("VIRTUAL_ENV")
+        .or_else(|| std::env::var_os("FATIGUE_USD_VENV"))
+        .or_else(|| option_env!("FATIGUE_USD_VENV").map(Into::into));
     let Some(venv) = venv else { return };
     let Some(venv) = venv.to_str() else { return };
     // Only embedded interpreters need this; inside a venv'd Python it is already on sys.path.

@@ -259,6 +259,61 @@ fn read_skeleton(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>, source
     Ok(Skeleton { path, joints, bind_transforms, rest_transforms, world_transform })
 }
 
+/// A UsdPreviewSurface the base binds to a mesh, with the inputs fatigue-usd may drive.
+/// An input is None when it is connected (textured) or absent.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PreviewSurface {
+    pub material: String,
+    pub shader: String,
+    pub diffuse_color: Option<[f32; 3]>,
+    pub roughness: Option<f32>,
+    pub clearcoat: Option<f32>,
+    pub clearcoat_roughness: Option<f32>,
+    /// Inputs that are connected to something (left alone).
+    pub connected: Vec<String>,
+}
+
+/// The UsdPreviewSurface shaders inside `material` (a Material prim path) of the asset.
+pub fn read_preview_surfaces(pxr: &Pxr<'_>, asset: &Path, material: &str) -> Result<Vec<PreviewSurface>, PxrError> {
+    let source = asset.display().to_string();
+    let ctx = || format!("{source}: reading material {material}");
+    let stage = pxr.usd.getattr("Stage").and_then(|s| s.call_method1("Open", (source.as_str(),))).context(ctx)?;
+    let prim = stage.call_method1("GetPrimAtPath", (material,)).context(ctx)?;
+    let shade = pxr.module("pxr.UsdShade")?;
+    let mut out = Vec::new();
+    let range = pxr.usd.getattr("PrimRange").and_then(|r| r.call1((&prim,))).context(ctx)?;
+    for p in range.try_iter().context(ctx)? {
+        let p = p.context(ctx)?;
+        let shader = shade.getattr("Shader").and_then(|c| c.call1((&p,))).context(ctx)?;
+        if !p.call_method1("IsA", (shade.getattr("Shader").context(ctx)?,)).and_then(|v| v.extract::<bool>()).context(ctx)? {
+            continue;
+        }
+        let id = shader.call_method0("GetShaderId").and_then(|i| i.extract::<Option<String>>()).context(ctx)?;
+        if id.as_deref() != Some("UsdPreviewSurface") {
+            continue;
+        }
+        let mut connected = Vec::new();
+        let mut input = |name: &str| -> Result<Option<Bound<'_, PyAny>>, PxrError> {
+            let inp = shader.call_method1("GetInput", (name,)).context(ctx)?;
+            if inp.is_none() || !inp.call_method0("GetAttr").and_then(|a| a.call_method0("IsValid")).and_then(|v| v.extract::<bool>()).unwrap_or(false) {
+                return Ok(None);
+            }
+            if inp.call_method0("HasConnectedSource").and_then(|v| v.extract::<bool>()).context(ctx)? {
+                connected.push(name.to_string());
+                return Ok(None);
+            }
+            let v = inp.call_method0("Get").context(ctx)?;
+            Ok(if v.is_none() { None } else { Some(v) })
+        };
+        let diffuse_color = input("diffuseColor")?.and_then(|v| v.extract::<(f32, f32, f32)>().ok()).map(|(r, g, b)| [r, g, b]);
+        let roughness = input("roughness")?.and_then(|v| v.extract::<f32>().ok());
+        let clearcoat = input("clearcoat")?.and_then(|v| v.extract::<f32>().ok());
+        let clearcoat_roughness = input("clearcoatRoughness")?.and_then(|v| v.extract::<f32>().ok());
+        out.push(PreviewSurface { material: material.to_string(), shader: prim_path(&p)?, diffuse_color, roughness, clearcoat, clearcoat_roughness, connected });
+    }
+    Ok(out)
+}
+
 fn to_py(e: PxrError) -> PyErr {
     pyo3::exceptions::PyRuntimeError::new_err(e.to_string())
 }

@@ -83,6 +83,9 @@ impl Capture {
     }
     /// End time of the longest channel.
     pub fn end_s(&self) -> f64 {
-        self.channels.iter().map(|c| c.start_s + c.duration_s()).fold(0.0, f64::max)
+        self.channels
+            .iter()
+            .map(|c| c.start_s + c.duration_s())
+            .fold(0.0, f64::max)
     }
 }

@@ -7,11 +7,29 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum SignalError {
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}:{line}: {message}")]
-    Parse { path: PathBuf, line: usize, message: String },
+    Parse {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
     #[error("{path}: {message}")]
     Invalid { path: PathBuf, message: String },
+    /// Binary files: the place is a byte offset.
+    #[error("{path}: byte offset {offset}: {message}")]
+    Binary {
+        path: PathBuf,
+        offset: u64,
+        message: String,
+    },
     #[error("{path}: channel '{channel}': {message}")]
-    Channel { path: PathBuf, channel: String, message: String },
+    Channel {
+        path: PathBuf,
+        channel: String,
+        message: String,
+    },
 }

@@ -1,0 +1,153 @@
+//! skin.usdc: flush and sweat on the skin.
+//!
+//! Per-vertex, time-sampled primvars (`primvars:fatigue:flush`, `primvars:fatigue:sweat`)
+//! and static region masks, a displayColor tint for viewers that show it, and — where the
+//! base binds a UsdPreviewSurface — UsdPrimvarReader shaders feeding roughness, clearcoat
+//! and diffuse from per-vertex primvars. That is the route a real consumer honours:
+//! Blender ignores time-sampled shader inputs and constant primvars but animates vertex
+//! primvars read by Attribute nodes (FACTS.md). Flush and sweat change over seconds, so
+//! they are sampled every `skin_step` frames and USD interpolates linearly between.
+
+use super::ShotBasics;
+use fatigue_physiology::FrameParams;
+use fatigue_pxr::{AttrOptions, Layer, PreviewSurface, Pxr, PxrError, Specifier, Value, Variability};
+use glam::Vec3;
+use std::path::Path;
+
+/// Resting skin tone for displayColor when the base gives none (linear RGB).
+pub const SKIN_TONE: Vec3 = Vec3::new(0.80, 0.60, 0.50);
+/// Flushed skin tint (linear RGB): more haemoglobin, redder (Jimenez et al. 2010 maps).
+pub const FLUSH_TINT: Vec3 = Vec3::new(0.86, 0.36, 0.34);
+/// Wet skin: roughness falls toward this, clearcoat rises toward `WET_CLEARCOAT`.
+pub const WET_ROUGHNESS: f32 = 0.18;
+pub const WET_CLEARCOAT: f32 = 0.85;
+
+/// One mesh's skin inputs.
+pub struct SkinMesh<'a> {
+    pub path: &'a str,
+    pub point_count: usize,
+    /// Static masks authored as `primvars:fatigue:mask:<name>` (vertex), 0..1.
+    pub masks: Vec<(&'static str, Vec<f32>)>,
+    /// Where flushing shows (face, neck, upper chest), 0..1 per vertex.
+    pub flush_mask: Vec<f32>,
+    /// Where sweat shows, 0..1 per vertex.
+    pub sweat_mask: Vec<f32>,
+    /// The bound UsdPreviewSurface, if the base has one.
+    pub surface: Option<PreviewSurface>,
+    /// Relative path of the UV-space flush mask texture, recorded on the mesh.
+    pub flush_texture: Option<String>,
+}
+
+pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, meshes: &[SkinMesh<'_>], params: &FrameParams, skin_step: usize) -> Result<(), PxrError> {
+    let layer = basics.create_layer(pxr, path, "skin")?;
+    let frames = super::sparse_frames(basics.frame_count, skin_step);
+    let mut materials_done: Vec<String> = Vec::new();
+    for mesh in meshes {
+        author_mesh(pxr, &layer, mesh, params, &frames)?;
+        if let Some(surface) = &mesh.surface {
+            if !materials_done.contains(&surface.shader) {
+                author_material(pxr, &layer, surface)?;
+                materials_done.push(surface.shader.clone());
+            }
+        }
+    }
+    layer.save()?;
+    Ok(())
+}
+
+fn vertex(doc: &str) -> AttrOptions<'_> {
+    AttrOptions { interpolation: Some("vertex"), doc: Some(doc), ..Default::default() }
+}
+
+fn author_mesh(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params: &FrameParams, frames: &[usize]) -> Result<(), PxrError> {
+    let prim = mesh.path;
+    layer.over(pxr, prim)?;
+    for (name, values) in &mesh.masks {
+        let attr = format!("primvars:fatigue:mask:{name}");
+        layer.attribute_with_default(pxr, prim, &attr, "float[]", &AttrOptions { interpolation: Some("vertex"), variability: Some(Variability::Varying), ..Default::default() }, Value::FloatArray(values))?;
+    }
+    if let Some(tex) = &mesh.flush_texture {
+        layer.attribute_with_default(pxr, prim, "fatigue:flushMaskTexture", "asset", &AttrOptions { custom: true, variability: Some(Variability::Uniform), doc: Some("UV-space flush mask (the appearance-rig texture of Kider et al. 2011): 1 where the skin flushes."), ..Default::default() }, Value::Asset(tex))?;
+    }
+    let flush_doc = "Skin flushing 0..1 per vertex: the character's flush times the flush-region mask.";
+    let sweat_doc = "Skin wetness 0..1 per vertex: the character's sweat times the sweat-region mask.";
+    layer.attribute(pxr, prim, "primvars:fatigue:flush", "float[]", &vertex(flush_doc))?;
+    layer.attribute(pxr, prim, "primvars:fatigue:sweat", "float[]", &vertex(sweat_doc))?;
+    layer.attribute(pxr, prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("vertex"), ..Default::default() })?;
+    let with_material = mesh.surface.is_some();
+    if with_material {
+        layer.attribute(pxr, prim, "primvars:fatigue:roughness", "float[]", &vertex("Specular roughness after sweat, read by the material's primvar reader."))?;
+        layer.attribute(pxr, prim, "primvars:fatigue:clearcoat", "float[]", &vertex("Clearcoat after sweat, read by the material's primvar reader."))?;
+        layer.attribute(pxr, prim, "primvars:fatigue:diffuseColor", "color3f[]", &vertex("Diffuse colour after flushing, read by the material's primvar reader."))?;
+    }
+    let flush_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:flush")?;
+    let sweat_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:sweat")?;
+    let color_attr = layer.attribute_path(pxr, prim, "primvars:displayColor")?;
+    let n = mesh.point_count;
+    let (mut flush, mut sweat, mut color) = (vec![0.0f32; n], vec![0.0f32; n], vec![Vec3::ZERO; n]);
+    let base_diffuse = mesh.surface.as_ref().and_then(|s| s.diffuse_color).map(Vec3::from).unwrap_or(SKIN_TONE);
+    for &f in frames {
+        let (flush_now, sweat_now) = (params.flush[f].clamp(0.0, 1.0), params.sweat[f].clamp(0.0, 1.0));
+        for v in 0..n {
+            flush[v] = flush_now * mesh.flush_mask[v];
+            sweat[v] = sweat_now * mesh.sweat_mask[v];
+            // Flushing shifts the diffuse tone toward the haemoglobin tint, at most halfway.
+            color[v] = base_diffuse.lerp(FLUSH_TINT, 0.5 * flush[v]);
+        }
+        let t = f as f64;
+        layer.set_time_sample(pxr, &flush_attr, t, Value::FloatArray(&flush))?;
+        layer.set_time_sample(pxr, &sweat_attr, t, Value::FloatArray(&sweat))?;
+        layer.set_time_sample(pxr, &color_attr, t, Value::Vec3fArray(&color))?;
+        if let Some(surface) = &mesh.surface {
+            let base_r = surface.roughness.unwrap_or(0.5);
+            let base_cc = surface.clearcoat.unwrap_or(0.0);
+            let roughness: Vec<f32> = sweat.iter().map(|s| base_r + (WET_ROUGHNESS.min(base_r) - base_r) * s).collect();
+            let clearcoat: Vec<f32> = sweat.iter().map(|s| base_cc + (WET_CLEARCOAT.max(base_cc) - base_cc) * s).collect();
+            let rough_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:roughness")?;
+            let cc_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:clearcoat")?;
+            let diffuse_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:diffuseColor")?;
+            layer.set_time_sample(pxr, &rough_attr, t, Value::FloatArray(&roughness))?;
+            layer.set_time_sample(pxr, &cc_attr, t, Value::FloatArray(&clearcoat))?;
+            layer.set_time_sample(pxr, &diffuse_attr, t, Value::Vec3fArray(&color))?;
+        }
+    }
+    Ok(())
+}
+
+/// Primvar readers in the material, connected to the surface's inputs. Inputs the base
+/// already connects (textured) are left alone; every reader has the base value as
+/// fallback, so renderers without the primvar see the base look.
+fn author_material(pxr: &Pxr<'_>, layer: &Layer<'_>, surface: &PreviewSurface) -> Result<(), PxrError> {
+    let material = &surface.material;
+    layer.over(pxr, &surface.shader)?;
+    let inputs: [(&str, &str, &str, &str); 3] = [
+        ("roughness", "fatigue:roughness", "float", "UsdPrimvarReader_float"),
+        ("clearcoat", "fatigue:clearcoat", "float", "UsdPrimvarReader_float"),
+        ("diffuseColor", "fatigue:diffuseColor", "color3f", "UsdPrimvarReader_float3"),
+    ];
+    for (input, primvar, value_type, reader_id) in inputs {
+        if surface.connected.iter().any(|c| c == input) {
+            continue;
+        }
+        let reader = format!("{material}/FatigueReader_{input}");
+        layer.prim(pxr, &reader, Specifier::Def, Some("Shader"))?;
+        let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
+        layer.attribute_with_default(pxr, &reader, "info:id", "token", &uniform, Value::Token(reader_id))?;
+        layer.attribute_with_default(pxr, &reader, "inputs:varname", "string", &AttrOptions::default(), Value::String(primvar))?;
+        let (reader_type, fallback) = if value_type == "float" {
+            let v = match input {
+                "roughness" => surface.roughness.unwrap_or(0.5),
+                _ => surface.clearcoat.unwrap_or(0.0),
+            };
+            ("float", Value::Float(v))
+        } else {
+            ("float3", Value::Vec3f(surface.diffuse_color.map(Vec3::from).unwrap_or(SKIN_TONE)))
+        };
+        layer.attribute_with_default(pxr, &reader, "inputs:fallback", reader_type, &AttrOptions::default(), fallback)?;
+        layer.attribute(pxr, &reader, "outputs:result", reader_type, &AttrOptions::default())?;
+        // The surface input keeps the base's default; the connection wins where honoured.
+        layer.attribute(pxr, &surface.shader, &format!("inputs:{input}"), value_type, &AttrOptions::default())?;
+        layer.connect(pxr, &surface.shader, &format!("inputs:{input}"), &format!("{reader}.outputs:result"))?;
+    }
+    Ok(())
+}

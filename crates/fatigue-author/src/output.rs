@@ -1,0 +1,193 @@
+//! The output folder, written all at once or not at all.
+//!
+//! Every file of a run is written into a hidden staging folder beside `--out`
+//! (`.<out>.partial-<pid>`, same filesystem, so renames are atomic) and moved into
+//! `--out` only when the whole layer set is saved. An error drops the staging folder; an
+//! interrupt (SIGINT/SIGTERM) removes it from the signal handler. So `--out` never holds
+//! a half-written layer, and a failed run leaves it as it was.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Staging folders alive in this process, for the interrupt handler.
+static LIVE_STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{path}: {message}")]
+    Refused { path: PathBuf, message: String },
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io { path: path.to_path_buf(), source }
+}
+
+pub struct StagedOutput {
+    out: PathBuf,
+    staging: PathBuf,
+    files: Vec<String>,
+    committed: bool,
+}
+
+impl StagedOutput {
+    /// Prepare to write into `out`. `protected` are files that must never be overwritten
+    /// (the base asset and anything it pulls in): naming one of them is refused up front.
+    pub fn prepare(out: &Path, protected: &[PathBuf], planned_files: &[&str]) -> Result<Self, OutputError> {
+        if out.exists() && !out.is_dir() {
+            return Err(OutputError::Refused { path: out.to_path_buf(), message: "--out must be a folder, and this is a file".into() });
+        }
+        let out_abs = absolute(out);
+        for name in planned_files {
+            let target = out_abs.join(name);
+            for p in protected {
+                if same_file(&target, p) {
+                    return Err(OutputError::Refused {
+                        path: target.clone(),
+                        message: format!("writing here would overwrite the base asset {}; choose another --out", p.display()),
+                    });
+                }
+            }
+        }
+        let parent = out_abs.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+        std::fs::create_dir_all(&parent).map_err(io(&parent))?;
+        let name = out_abs.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&staging);
+        std::fs::create_dir_all(&staging).map_err(|source| OutputError::Io { path: out.to_path_buf(), source })?;
+        LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).push(staging.clone());
+        Ok(StagedOutput { out: out_abs, staging, files: Vec::new(), committed: false })
+    }
+
+    /// Where to write `name` now (inside staging). Records it for `commit`.
+    pub fn path(&mut self, name: &str) -> PathBuf {
+        if !self.files.iter().any(|f| f == name) {
+            self.files.push(name.to_string());
+        }
+        let p = self.staging.join(name);
+        if let Some(dir) = p.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        p
+    }
+
+    /// The folder the files will end up in (for computing relative asset paths).
+    pub fn final_dir(&self) -> &Path {
+        &self.out
+    }
+
+    /// Move every staged file into `out`. Returns their final paths.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        std::fs::create_dir_all(&self.out).map_err(io(&self.out))?;
+        let mut done = Vec::new();
+        for name in &self.files {
+            let from = self.staging.join(name);
+            if !from.exists() {
+                continue;
+            }
+            let to = self.out.join(name);
+            if let Some(dir) = to.parent() {
+                std::fs::create_dir_all(dir).map_err(io(dir))?;
+            }
+            std::fs::rename(&from, &to).map_err(io(&to))?;
+            done.push(to);
+        }
+        self.committed = true;
+        Ok(done)
+    }
+}
+
+impl Drop for StagedOutput {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.staging);
+        LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != &self.staging);
+        let _ = self.committed;
+    }
+}
+
+/// Remove every live staging folder (called from the interrupt handler).
+pub fn remove_all_staging() {
+    let dirs = LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).clone();
+    for d in dirs {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+pub fn absolute(p: &Path) -> PathBuf {
+    let joined = if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().unwrap_or_default().join(p) };
+    normalize(&joined)
+}
+
+/// Lexical normalization (`a/./b/../c` -> `a/c`), so paths can be compared and related
+/// without touching the filesystem.
+fn normalize(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => absolute(a) == absolute(b),
+    }
+}
+
+/// `target` relative to folder `from`, with forward slashes (USD asset paths), e.g.
+/// `../../assets/char.usda`. Both are made absolute first.
+pub fn relative_asset_path(target: &Path, from: &Path) -> String {
+    let (t, f) = (absolute(target), absolute(from));
+    let (tc, fc): (Vec<_>, Vec<_>) = (t.components().collect(), f.components().collect());
+    let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
+    let mut parts: Vec<String> = std::iter::repeat_n("..".to_string(), fc.len() - common).collect();
+    parts.extend(tc[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    let rel = parts.join("/");
+    if rel.starts_with("..") { rel } else { format!("./{rel}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths_climb_and_descend() {
+        assert_eq!(relative_asset_path(Path::new("/a/b/char.usda"), Path::new("/a/out/shot")), "../../b/char.usda");
+        assert_eq!(relative_asset_path(Path::new("/a/out/x.usda"), Path::new("/a/out")), "./x.usda");
+    }
+
+    #[test]
+    fn nothing_reaches_out_until_commit_and_a_drop_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("shot");
+        {
+            let mut staged = StagedOutput::prepare(&out, &[], &["a.usda"]).unwrap();
+            std::fs::write(staged.path("a.usda"), "x").unwrap();
+            assert!(!out.exists());
+        }
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "staging must be gone after a drop");
+        let mut staged = StagedOutput::prepare(&out, &[], &["a.usda"]).unwrap();
+        std::fs::write(staged.path("a.usda"), "x").unwrap();
+        staged.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(out.join("a.usda")).unwrap(), "x");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn out_naming_the_base_asset_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = dir.path().join("shot.usda");
+        std::fs::write(&base, "#usda 1.0\n").unwrap();
+        let err = StagedOutput::prepare(dir.path(), &[base.clone()], &["shot.usda"]).err().unwrap().to_string();
+        assert!(err.contains("overwrite the base asset"), "{err}");
+        assert_eq!(std::fs::read_to_string(&base).unwrap(), "#usda 1.0\n");
+    }
+}

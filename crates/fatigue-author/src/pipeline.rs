@@ -1,0 +1,598 @@
+//! The whole job, stage by stage: capture -> features -> frame parameters -> geometry ->
+//! layers. `author` is what `fatigue-usd author` and `demo` run; the Python API calls the
+//! same functions.
+
+use crate::layers::{self, anatomy, chest, droplets, face, motion, skin, state, ShotBasics};
+use crate::output::{relative_asset_path, StagedOutput};
+use crate::shot;
+use fatigue_motion::SkelAnimation;
+use fatigue_physiology::{FrameParams, Model, ParamOptions, Profile};
+use fatigue_pxr::{with_pxr, Pxr};
+use fatigue_rig::regions::{find_regions, MeshRegions, RegionConfig};
+use fatigue_rig::{Character, Mesh};
+use fatigue_signals::{Capture, Features, ProcessOptions, ReadOptions};
+use glam::Vec3;
+use indicatif::{ProgressBar, ProgressStyle};
+use sha2::Digest;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Everything that can stop a run; the message names the file and the place.
+#[derive(Debug, thiserror::Error)]
+pub enum AuthorError {
+    /// Bad input or usage (exit code 2).
+    #[error("{0}")]
+    Input(String),
+}
+
+macro_rules! input_err {
+    ($($t:tt)*) => { AuthorError::Input(format!($($t)*)) };
+}
+
+impl From<fatigue_pxr::PxrError> for AuthorError {
+    fn from(e: fatigue_pxr::PxrError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+impl From<fatigue_signals::SignalError> for AuthorError {
+    fn from(e: fatigue_signals::SignalError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+impl From<fatigue_physiology::PhysiologyError> for AuthorError {
+    fn from(e: fatigue_physiology::PhysiologyError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+impl From<fatigue_motion::MotionError> for AuthorError {
+    fn from(e: fatigue_motion::MotionError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+impl From<fatigue_rig::RigError> for AuthorError {
+    fn from(e: fatigue_rig::RigError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+impl From<crate::output::OutputError> for AuthorError {
+    fn from(e: crate::output::OutputError) -> Self {
+        AuthorError::Input(e.to_string())
+    }
+}
+
+/// How the chest is authored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ChestMode {
+    /// Time-sampled rest points (every consumer honours them).
+    #[default]
+    Points,
+    /// UsdSkelBlendShape targets with weights in the SkelAnimation.
+    BlendShapes,
+}
+
+/// Where the motion comes from.
+#[derive(Debug, Clone)]
+pub enum MotionSource {
+    /// The base's rest pose (no mocap).
+    Rest,
+    /// A BVH file retargeted onto the base skeleton.
+    Bvh { path: PathBuf, joint_map: Option<PathBuf>, scale: Option<f64> },
+    /// A procedural exercise (for the procedural character).
+    Procedural(fatigue_motion::procedural::MotionOptions),
+}
+
+/// Everything `author` needs.
+#[derive(Debug, Clone)]
+pub struct AuthorRequest {
+    pub capture: CaptureInput,
+    pub base: PathBuf,
+    pub out: PathBuf,
+    pub motion: MotionSource,
+    pub profile: Profile,
+    /// Where the profile came from (recorded in the layer metadata).
+    pub profile_source: Option<PathBuf>,
+    /// Output frame rate; None = the mocap's, else 24.
+    pub fps: Option<f64>,
+    pub chest: ChestMode,
+    pub model: Model,
+    /// Seconds on the capture timeline of shot frame 0; None = TTL edge, else 0.
+    pub mocap_offset_s: Option<f64>,
+    pub read_options: ReadOptions,
+    /// Skin primvars are sampled every this many frames (flush and sweat are slow).
+    pub skin_step: usize,
+    pub anatomy: bool,
+    pub droplets: bool,
+    /// Frames to author when the shot has no mocap (None: the whole capture).
+    pub frame_count: Option<usize>,
+    pub show_progress: bool,
+}
+
+/// The capture: a file/folder to read, or one already in memory (synthetic).
+#[derive(Debug, Clone)]
+pub enum CaptureInput {
+    File(PathBuf),
+    InMemory { capture: Box<Capture>, label: String },
+}
+
+impl AuthorRequest {
+    pub fn new(capture: CaptureInput, base: PathBuf, out: PathBuf) -> Self {
+        AuthorRequest {
+            capture,
+            base,
+            out,
+            motion: MotionSource::Rest,
+            profile: Profile::default_for(fatigue_physiology::Sex::Male),
+            profile_source: None,
+            fps: None,
+            chest: ChestMode::Points,
+            model: Model::Data,
+            mocap_offset_s: None,
+            read_options: ReadOptions::default(),
+            skin_step: 6,
+            anatomy: true,
+            droplets: true,
+            frame_count: None,
+            show_progress: false,
+        }
+    }
+}
+
+/// What a run wrote, for the one-screen summary and `--json`.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AuthorSummary {
+    pub out: PathBuf,
+    pub frames: usize,
+    pub fps: f64,
+    pub duration_s: f64,
+    pub layers: Vec<(String, u64)>,
+    pub seconds: f64,
+    pub warnings: Vec<String>,
+    pub measured: Vec<String>,
+    pub estimated: Vec<String>,
+}
+
+/// Read and condition a capture.
+pub fn load_features(input: &CaptureInput, read: &ReadOptions) -> Result<(Capture, Features), AuthorError> {
+    let capture = match input {
+        CaptureInput::File(p) => fatigue_signals::read_capture(p, read)?,
+        CaptureInput::InMemory { capture, .. } => (**capture).clone(),
+    };
+    let features = fatigue_signals::process(&capture, &ProcessOptions::default())?;
+    Ok((capture, features))
+}
+
+fn progress_bar(show: bool, len: u64, what: &str) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    bar.set_style(ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} frames {elapsed}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+fn file_sha256(path: &Path) -> Option<String> {
+    let mut hasher = sha2::Sha256::new();
+    if path.is_dir() {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(path).ok()?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
+        entries.sort();
+        for e in entries {
+            hasher.update(e.file_name()?.to_string_lossy().as_bytes());
+            hasher.update(std::fs::read(&e).ok()?);
+        }
+    } else {
+        hasher.update(std::fs::read(path).ok()?);
+    }
+    Some(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
+/// Only the file name goes into metadata: no absolute machine paths in what we write.
+fn input_record(path: &Path) -> serde_json::Value {
+    serde_json::json!({
+        "name": path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        "sha256": file_sha256(path).unwrap_or_default(),
+    })
+}
+
+/// The animation the shot plays, at `fps`.
+fn build_motion(pxr_character: &Character, source: &MotionSource, fps: Option<f64>) -> Result<Option<SkelAnimation>, AuthorError> {
+    let Some(skeleton) = pxr_character.skeletons.first() else { return Ok(None) };
+    Ok(Some(match source {
+        MotionSource::Rest => motion::rest_pose(skeleton),
+        MotionSource::Bvh { path, joint_map, scale } => {
+            let bvh = fatigue_motion::bvh::read_bvh(path)?;
+            let source_joints: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
+            let target_joints: Vec<&str> = skeleton.joints.iter().map(|j| j.rsplit('/').next().unwrap_or(j)).collect();
+            let map = match joint_map {
+                Some(p) => fatigue_motion::jointmap::JointMap::read_toml(p)?,
+                None => fatigue_motion::jointmap::JointMap::auto(&source_joints, &target_joints)?,
+            };
+            let options = fatigue_motion::retarget::RetargetOptions { fps: fps.unwrap_or_else(|| bvh.fps()), start_frame: 0.0, scale: *scale, source_offset_s: 0.0, frame_count: None, ..Default::default() };
+            fatigue_motion::retarget::retarget(&bvh, skeleton, pxr_character.up_axis, pxr_character.meters_per_unit, &map, &options)?
+        }
+        MotionSource::Procedural(options) => fatigue_motion::procedural::generate(skeleton, options),
+    }))
+}
+
+/// Sweat shows where the skin flushes and over the trunk (forehead, chest, back).
+fn sweat_mask(r: &MeshRegions) -> Vec<f32> {
+    (0..r.chest.len()).map(|v| (r.flush[v] + r.chest[v] + 0.6 * r.abdomen[v]).min(1.0)).collect()
+}
+
+/// Face shapes for meshes that have none that fit: jaw drop under the mouth, nostrils out.
+fn face_shapes(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -> Vec<chest::ShapeTarget> {
+    let to_units = 1.0 / meters_per_unit as f32;
+    let up = r.frame.up;
+    let left = r.frame.left;
+    let weighted_centre = |w: &[f32]| {
+        let (mut sum, mut total) = (Vec3::ZERO, 0.0);
+        for (p, &wi) in mesh.points.iter().zip(w) {
+            sum += *p * wi;
+            total += wi;
+        }
+        (total > 0.0).then(|| sum / total)
+    };
+    let mut shapes = Vec::new();
+    if let Some(mouth_centre) = weighted_centre(&r.mouth) {
+        let (mut idx, mut off) = (Vec::new(), Vec::new());
+        for (i, p) in mesh.points.iter().enumerate() {
+            let below = (mouth_centre - *p).dot(up);
+            // The lower lip and chin drop about 1.5 cm with the jaw; the upper lip stays.
+            let w = r.mouth[i].max(r.face[i] * fatigue_rig::geometry::smoothstep(0.0, 0.02 * to_units, below) * 0.8);
+            if w > 1e-3 && below > -0.004 * to_units {
+                idx.push(i as i32);
+                off.push(-up * (0.015 * to_units * w));
+            }
+        }
+        if !idx.is_empty() {
+            shapes.push(chest::ShapeTarget { name: "jawOpen".into(), point_indices: idx, offsets: off });
+        }
+    }
+    if let Some(nose_centre) = weighted_centre(&r.nostrils) {
+        let (mut idx, mut off) = (Vec::new(), Vec::new());
+        for (i, p) in mesh.points.iter().enumerate() {
+            if r.nostrils[i] > 1e-3 {
+                let side = (*p - nose_centre).dot(left).signum();
+                idx.push(i as i32);
+                off.push(left * side * (0.002 * to_units * r.nostrils[i]));
+            }
+        }
+        if !idx.is_empty() {
+            shapes.push(chest::ShapeTarget { name: "nostrilFlare".into(), point_indices: idx, offsets: off });
+        }
+    }
+    shapes
+}
+
+/// Run the whole job into `request.out`.
+pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
+    let started = Instant::now();
+    let (_capture, features) = load_features(&request.capture, &request.read_options)?;
+    with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
+}
+
+fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, started: Instant) -> Result<AuthorSummary, AuthorError> {
+    let character = fatigue_pxr::read_character(pxr, &request.base, None)?;
+    let offset_s = request.mocap_offset_s.or(features.mocap_start_s).unwrap_or(0.0);
+    let animation = build_motion(&character, &request.motion, request.fps)?;
+    let has_mocap = !matches!(request.motion, MotionSource::Rest);
+    let fps = request.fps.or_else(|| animation.as_ref().filter(|_| has_mocap).map(|a| a.fps)).unwrap_or(24.0);
+    let capture_frames = ((features.duration_s - offset_s).max(0.0) * fps).floor() as usize;
+    let frame_count = match (&animation, has_mocap) {
+        (Some(a), true) => a.frame_count().min(capture_frames.max(1)),
+        _ => request.frame_count.unwrap_or(capture_frames),
+    };
+    if frame_count == 0 {
+        return Err(input_err!("{}: the capture is shorter than one frame at {fps} fps (after the mocap offset of {offset_s:.3} s)", capture_label(&request.capture)));
+    }
+    let params = fatigue_physiology::compute(features, &request.profile, &ParamOptions { fps, start_s: offset_s, frame_count, model: request.model })?;
+    let regions = find_regions(&character, &RegionConfig::default())?;
+    let basics = ShotBasics::new(&character, fps, frame_count);
+    let planned: Vec<&str> = layers::LAYER_ORDER.iter().copied().chain([shot::ROOT_LAYER, shot::SHOT_LAYER]).collect();
+    let protected = vec![request.base.clone()];
+    let mut staged = StagedOutput::prepare(&request.out, &protected, &planned)?;
+    let mut sublayers: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = features.warnings.clone();
+    warnings.extend(params_warnings(&params));
+
+    // state: FatigueAPI on the root.
+    let root_prim = character.root.clone();
+    state::write(pxr, &staged.path("state.usda"), &basics, &root_prim, &params, model_token(request.model))?;
+    sublayers.push("state.usda".into());
+
+    let skel_root = character.skel_root.clone();
+    let mut face_channels: Vec<String> = Vec::new();
+    let mut face_added: Vec<(usize, Vec<(String, String)>)> = Vec::new();
+    // face: weights for fitting shapes, or shapes we add.
+    if let Some(skel_root) = &skel_root {
+        let mut added = Vec::new();
+        for (i, (mesh, r)) in character.meshes.iter().zip(&regions).enumerate() {
+            let has_fitting = mesh.blend_shapes.iter().any(|b| face::channel_of(&b.name).is_some());
+            if !has_fitting && mesh.skinning.is_some() {
+                let shapes = face_shapes(mesh, r, character.meters_per_unit);
+                if !shapes.is_empty() {
+                    added.push(face::AddedFace { mesh: i, shapes });
+                }
+            }
+        }
+        face_channels = face::write(pxr, &staged.path("face.usda"), &basics, skel_root, &character.meshes, &added, &params)?;
+        face_added = added.iter().map(|a| (a.mesh, a.shapes.iter().map(|s| (s.name.clone(), format!("{}/{}", character.meshes[a.mesh].path, s.name))).collect())).collect();
+        sublayers.push("face.usda".into());
+    } else {
+        warnings.push("the base has no SkelRoot: face weights are not authored (they need UsdSkel)".into());
+    }
+
+    // skin: flush and sweat primvars, masks, materials.
+    let mut skin_meshes = Vec::new();
+    for (mesh, r) in character.meshes.iter().zip(&regions) {
+        let surface = match &mesh.material {
+            Some(m) => fatigue_pxr::read_preview_surfaces(pxr, &request.base, m)?.into_iter().next(),
+            None => None,
+        };
+        let masks: Vec<(&'static str, Vec<f32>)> = r.regions().iter().map(|(n, w, _)| (*n, w.to_vec())).collect();
+        skin_meshes.push(skin::SkinMesh { path: &mesh.path, point_count: mesh.points.len(), masks, flush_mask: r.flush.clone(), sweat_mask: sweat_mask(r), surface, flush_texture: None });
+    }
+    skin::write(pxr, &staged.path("skin.usdc"), &basics, &skin_meshes, &params, request.skin_step)?;
+    sublayers.push("skin.usdc".into());
+
+    // chest: the organ model's displacement of the rest points.
+    let chest_models: Vec<(usize, fatigue_rig::chest::ChestModel)> = character
+        .meshes
+        .iter()
+        .zip(&regions)
+        .enumerate()
+        .filter(|(_, (_, r))| r.chest.iter().chain(&r.abdomen).any(|&w| w > 0.0))
+        .map(|(i, (m, r))| (i, fatigue_rig::chest::ChestModel::fit(m, r, &character, &fatigue_rig::chest::ChestOptions::default())))
+        .collect();
+    let lung_rest = params.lung_rest_volume_l;
+    let heart_rest = params.heart_rest_volume_ml;
+    let progress = progress_bar(request.show_progress, (frame_count * chest_models.len().max(1)) as u64, "chest");
+    match request.chest {
+        ChestMode::Points => {
+            let tracks: Vec<chest::PointsTrack<'_>> = chest_models
+                .iter()
+                .map(|(i, model)| {
+                    let params = &params;
+                    chest::PointsTrack {
+                        mesh_path: character.meshes[*i].path.clone(),
+                        point_count: character.meshes[*i].points.len(),
+                        evaluate: Box::new(move |f: usize, out: &mut [Vec3]| model.displacement(params.lung_volume_l[f] - lung_rest, params.heart_volume_ml[f] - heart_rest, out)),
+                    }
+                })
+                .collect();
+            chest::write_points_layer(pxr, &staged.path("chest.usdc"), &basics, "chest", &tracks, &progress)?;
+        }
+        ChestMode::BlendShapes => {
+            let Some(skel_root) = &skel_root else {
+                return Err(input_err!("{}: --chest blendshapes needs a skinned character under a SkelRoot; use --chest points", request.base.display()));
+            };
+            let shapes = ChestShapes { character: &character, models: &chest_models, face_channels: &face_channels, face_added: &face_added };
+            write_chest_blend_shapes(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
+        }
+    }
+    progress.finish_and_clear();
+    sublayers.push("chest.usdc".into());
+
+    // anatomy: organs inside the torso.
+    if request.anatomy {
+        if let Some((i, _)) = chest_models.first() {
+            let mesh = &character.meshes[*i];
+            let anatomy_options = fatigue_rig::organs::AnatomyOptions { rest_lung_volume_l: params.lung_rest_volume_l, rest_heart_volume_ml: params.heart_rest_volume_ml, ..Default::default() };
+            let anatomy_model = fatigue_rig::organs::build_anatomy(mesh, &regions[*i], &character, &anatomy_options)?;
+            let binding = mesh.skinning.as_ref().and_then(|s| {
+                let skeleton = character.skeletons.iter().find(|k| k.path == s.skeleton)?;
+                let by_name = anatomy_model.bind_joint.as_deref().and_then(|name| skeleton.joints.iter().position(|j| j == name || j.rsplit('/').next() == Some(name)));
+                let chest_joint = by_name.or_else(|| chest_joint_index(skeleton))?;
+                Some(anatomy::OrganBinding { skeleton: s.skeleton.clone(), chest_joint: chest_joint as i32, geom_bind_transform: s.geom_bind_transform })
+            });
+            let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
+            let organs = organ_tracks(&anatomy_model, &params);
+            let progress = progress_bar(request.show_progress, frame_count as u64, "anatomy");
+            anatomy::write(pxr, &staged.path("anatomy.usdc"), &basics, &parent, organs, binding.as_ref(), &progress)?;
+            progress.finish_and_clear();
+            sublayers.push("anatomy.usdc".into());
+        }
+    }
+
+    // droplets on the largest skinned mesh's sweat region.
+    if request.droplets {
+        if let Some((mesh, r)) = character.meshes.iter().zip(&regions).max_by_key(|(m, _)| m.points.len()) {
+            let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
+            let progress = progress_bar(request.show_progress, frame_count as u64, "droplets");
+            droplets::write(pxr, &staged.path("droplets.usdc"), &basics, &parent, mesh, &sweat_mask(r), &params, character.up_axis, &droplets::DropletOptions::default(), &progress)?;
+            progress.finish_and_clear();
+            sublayers.push("droplets.usdc".into());
+        }
+    }
+
+    // motion: the one SkelAnimation.
+    if let (Some(skel_root), Some(animation)) = (&skel_root, &animation) {
+        let mut animation = animation.clone();
+        truncate_animation(&mut animation, frame_count);
+        let progress = progress_bar(request.show_progress, animation.frame_count() as u64, "motion");
+        motion::write(pxr, &staged.path("motion.usdc"), &basics, skel_root, &animation, &progress)?;
+        progress.finish_and_clear();
+        sublayers.push("motion.usdc".into());
+    }
+
+    // Root and shot.
+    let order: Vec<String> = layers::LAYER_ORDER.iter().filter(|l| sublayers.iter().any(|s| s == *l)).map(|s| s.to_string()).collect();
+    let provenance = serde_json::json!({
+        "inputs": {
+            "capture": capture_record(&request.capture),
+            "base": input_record(&request.base),
+            "motion": motion_record(&request.motion),
+            "subject": request.profile_source.as_deref().map(input_record).unwrap_or(serde_json::Value::String("default".into())),
+        },
+        "subject": serde_json::to_value(&request.profile).unwrap_or_default(),
+        "model": model_token(request.model),
+        "chest": match request.chest { ChestMode::Points => "points", ChestMode::BlendShapes => "blendshapes" },
+        "captureStartSeconds": offset_s,
+        "measured": params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        "estimated": params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+    });
+    shot::write_root(pxr, &staged.path(shot::ROOT_LAYER), &basics, &order, provenance)?;
+    let base_rel = relative_asset_path(&request.base, staged.final_dir());
+    shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
+    let written = staged.commit()?;
+    let layers = written.iter().map(|p| (p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), std::fs::metadata(p).map(|m| m.len()).unwrap_or(0))).collect();
+    Ok(AuthorSummary {
+        out: request.out.clone(),
+        frames: frame_count,
+        fps,
+        duration_s: frame_count as f64 / fps,
+        layers,
+        seconds: started.elapsed().as_secs_f64(),
+        warnings,
+        measured: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured).map(|(n, _)| n.clone()).collect(),
+        estimated: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated).map(|(n, _)| n.clone()).collect(),
+    })
+}
+
+/// Lung and heart organs get per-frame points; rib cage and spine stay at rest.
+fn organ_tracks<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a FrameParams) -> Vec<anatomy::Organ<'a>> {
+    anatomy
+        .organs
+        .iter()
+        .enumerate()
+        .map(|(k, organ)| {
+            let animated = organ.name.starts_with("lung") || organ.name == "heart";
+            anatomy::Organ {
+                name: organ_prim_name(&organ.name),
+                face_vertex_counts: organ.face_vertex_counts.clone(),
+                face_vertex_indices: organ.face_vertex_indices.clone(),
+                color: organ.color,
+                rest_points: organ.points.clone(),
+                animated: animated.then(|| {
+                    Box::new(move |f: usize, out: &mut [Vec3]| {
+                        let organs = anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f]);
+                        out.copy_from_slice(&organs[k].points);
+                    }) as Box<dyn Fn(usize, &mut [Vec3]) + Sync + Send + 'a>
+                }),
+            }
+        })
+        .collect()
+}
+
+/// "lung_left" -> "LungLeft" (prim names in the USD naming style).
+fn organ_prim_name(name: &str) -> String {
+    name.split('_').map(|w| {
+        let mut c = w.chars();
+        c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+    }).collect()
+}
+
+struct ChestShapes<'a> {
+    character: &'a Character,
+    models: &'a [(usize, fatigue_rig::chest::ChestModel)],
+    face_channels: &'a [String],
+    face_added: &'a [(usize, Vec<(String, String)>)],
+}
+
+/// Nominal amounts the chest targets are built at: weight 1 = this much change.
+const CHEST_SHAPE_LITRES: f32 = 1.0;
+const HEART_SHAPE_ML: f32 = 70.0;
+
+/// `--chest blendshapes`: three sparse targets per mesh, weights in the SkelAnimation.
+/// USD arrays do not merge across layers, so this layer carries the complete lists
+/// (the face's channels too): muting it falls back to the face layer's lists.
+fn write_chest_blend_shapes(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, skel_root: &str, shapes: &ChestShapes<'_>, params: &FrameParams) -> Result<(), AuthorError> {
+    let layer = basics.create_layer(pxr, path, "chest")?;
+    let mut channels: Vec<String> = shapes.face_channels.to_vec();
+    for (i, model) in shapes.models {
+        let mesh = &shapes.character.meshes[*i];
+        let basis = model.basis();
+        let to_target = |name: &str, sparse: &[(u32, Vec3)], scale: f32| chest::ShapeTarget {
+            name: name.to_string(),
+            point_indices: sparse.iter().map(|(v, _)| *v as i32).collect(),
+            offsets: sparse.iter().map(|(_, d)| *d * scale).collect(),
+        };
+        let targets = vec![
+            to_target("fatigueChestExpand", &basis.rib_per_litre, CHEST_SHAPE_LITRES),
+            to_target("fatigueAbdomenOut", &basis.abdomen_per_litre, CHEST_SHAPE_LITRES),
+            to_target("fatigueHeartbeat", &basis.heart_per_ml, HEART_SHAPE_ML),
+        ];
+        let mut existing: Vec<(String, String)> = mesh.blend_shapes.iter().map(|b| (b.name.clone(), b.path.clone())).collect();
+        if let Some((_, added)) = shapes.face_added.iter().find(|(m, _)| m == i) {
+            existing.extend(added.iter().cloned());
+        }
+        chest::author_blend_shapes(pxr, &layer, &mesh.path, &existing, &targets)?;
+        for t in &targets {
+            if !channels.contains(&t.name) {
+                channels.push(t.name.clone());
+            }
+        }
+    }
+    let lung_rest = params.lung_rest_volume_l;
+    let heart_rest = params.heart_rest_volume_ml;
+    let weights = |f: usize, out: &mut [f32]| {
+        for (w, name) in out.iter_mut().zip(&channels) {
+            *w = match name.as_str() {
+                "fatigueChestExpand" | "fatigueAbdomenOut" => (params.lung_volume_l[f] - lung_rest) / CHEST_SHAPE_LITRES,
+                "fatigueHeartbeat" => (params.heart_volume_ml[f] - heart_rest) / HEART_SHAPE_ML,
+                other => match face::channel_of(other) {
+                    Some(face::FaceChannel::Mouth) => params.mouth_open[f].clamp(0.0, 1.0),
+                    Some(face::FaceChannel::Nostril) => params.nostril_flare[f].clamp(0.0, 1.0),
+                    None => 0.0,
+                },
+            };
+        }
+    };
+    let frames: Vec<usize> = (0..basics.frame_count).collect();
+    motion::author_weights(pxr, &layer, skel_root, &channels, &weights, &frames)?;
+    layer.save()?;
+    Ok(())
+}
+
+fn capture_label(input: &CaptureInput) -> String {
+    match input {
+        CaptureInput::File(p) => p.display().to_string(),
+        CaptureInput::InMemory { label, .. } => label.clone(),
+    }
+}
+
+fn capture_record(input: &CaptureInput) -> serde_json::Value {
+    match input {
+        CaptureInput::File(p) => input_record(p),
+        CaptureInput::InMemory { label, .. } => serde_json::json!({ "name": label }),
+    }
+}
+
+fn motion_record(source: &MotionSource) -> serde_json::Value {
+    match source {
+        MotionSource::Rest => serde_json::Value::String("rest pose".into()),
+        MotionSource::Bvh { path, .. } => input_record(path),
+        MotionSource::Procedural(o) => serde_json::json!({ "procedural": format!("{:?}", o.exercise) }),
+    }
+}
+
+fn model_token(model: Model) -> &'static str {
+    match model {
+        Model::Data => "data",
+        Model::Sine => "sine",
+    }
+}
+
+fn params_warnings(params: &FrameParams) -> Vec<String> {
+    params.warnings.clone()
+}
+
+fn truncate_animation(a: &mut SkelAnimation, frames: usize) {
+    if a.frame_count() > frames && a.frame_count() > 1 {
+        a.translations.truncate(frames);
+        a.rotations.truncate(frames);
+        a.scales.truncate(frames);
+    }
+}
+
+/// The joint the rib cage hangs on: the procedural "Chest", Rigify "spine_003",
+/// Mixamo "Spine2", CMU "Spine1", Unreal "spine_03", else the deepest spine joint below the neck.
+fn chest_joint_index(skeleton: &fatigue_rig::Skeleton) -> Option<usize> {
+    const NAMES: [&str; 7] = ["Chest", "spine_003", "mixamorig:Spine2", "Spine2", "spine_03", "Spine1", "chest"];
+    for name in NAMES {
+        if let Some(i) = (0..skeleton.joints.len()).find(|&j| skeleton.joint_name(j) == name) {
+            return Some(i);
+        }
+    }
+    (0..skeleton.joints.len()).rev().find(|&j| skeleton.joint_name(j).to_lowercase().contains("spine"))
+}

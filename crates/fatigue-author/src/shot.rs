@@ -1,0 +1,34 @@
+//! fatigue.usda (the root that sublayers one layer per effect) and shot.usda (fatigue
+//! over the base asset, what an artist opens).
+
+use crate::layers::ShotBasics;
+use fatigue_pxr::{Layer, Pxr, PxrError};
+use std::path::Path;
+
+pub const ROOT_LAYER: &str = "fatigue.usda";
+pub const SHOT_LAYER: &str = "shot.usda";
+
+/// Write fatigue.usda: sublayers (strongest first) and the run's provenance.
+pub fn write_root(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, sublayers: &[String], provenance: serde_json::Value) -> Result<(), PxrError> {
+    let layer = Layer::create(pxr, path)?;
+    let mut meta = basics.metadata("root", Some(provenance));
+    meta.doc = Some("fatigue-usd: breathing, flushing and sweating over the base asset. Mute a sublayer to switch an effect off.".into());
+    layer.set_metadata(pxr, &meta)?;
+    for s in sublayers {
+        layer.add_sublayer(&format!("./{s}"))?;
+    }
+    layer.save()?;
+    Ok(())
+}
+
+/// Write shot.usda: fatigue.usda over the base (`base_asset` relative to the shot).
+pub fn write_shot(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, base_asset: &str) -> Result<(), PxrError> {
+    let layer = Layer::create(pxr, path)?;
+    let mut meta = basics.metadata("shot", None);
+    meta.doc = Some("Open this in usdview: the fatigue layers composed over the unmodified base asset.".into());
+    layer.set_metadata(pxr, &meta)?;
+    layer.add_sublayer(&format!("./{ROOT_LAYER}"))?;
+    layer.add_sublayer(base_asset)?;
+    layer.save()?;
+    Ok(())
+}

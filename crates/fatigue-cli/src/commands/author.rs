@@ -1,0 +1,141 @@
+use crate::{Failure, Verbosity, EXIT_OK};
+use clap::{Args, ValueEnum};
+use fatigue_author::pipeline::{self, AuthorRequest, AuthorSummary, CaptureInput, ChestMode, MotionSource};
+use fatigue_physiology::Model;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ChestArg {
+    Points,
+    Blendshapes,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    Data,
+    Sine,
+}
+
+/// Author the fatigue layer set over a base asset: chest points (or blend shapes),
+/// internal organs, skin flush/sweat primvars and material hookups, face weights, sweat
+/// droplets, the mocap's SkelAnimation and FatigueAPI, plus shot.usda to open. The base
+/// file is never written.
+#[derive(Args, Debug)]
+#[command(after_help = "Example:\n  fatigue-usd author --capture capture.csv --base character.usda --out shot \\\n      --mocap take.bvh --subject subject.toml --fps 30\n  usdview shot/shot.usda")]
+pub struct AuthorArgs {
+    /// Capture file or folder (project CSV, CSV/TSV, E4 folder, WFDB .hea, EDF/BDF).
+    #[arg(long)]
+    pub capture: PathBuf,
+    /// The character asset to layer onto (never modified).
+    #[arg(long)]
+    pub base: PathBuf,
+    /// Output folder (fatigue.usda, shot.usda and one layer per effect).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Mocap take (BVH) retargeted onto the base skeleton.
+    #[arg(long)]
+    pub mocap: Option<PathBuf>,
+    /// Joint map TOML (mocap joint = "asset joint"); default: detected presets.
+    #[arg(long)]
+    pub joint_map: Option<PathBuf>,
+    /// Metres per mocap unit; default: scale to the base character's height.
+    #[arg(long)]
+    pub mocap_scale: Option<f64>,
+    /// Capture time (s) of the mocap's first frame; default the TTL rising edge, else 0.
+    #[arg(long)]
+    pub mocap_offset: Option<f64>,
+    /// Subject profile TOML (sex, age, height, mass, fitness, spirometry).
+    #[arg(long)]
+    pub subject: Option<PathBuf>,
+    /// Output frames per second; default the mocap's, else 24.
+    #[arg(long)]
+    pub fps: Option<f64>,
+    #[arg(long, value_enum, default_value_t = ChestArg::Points)]
+    pub chest: ChestArg,
+    /// data: driven by the capture; sine: the paper's periodic baseline.
+    #[arg(long, value_enum, default_value_t = ModelArg::Data)]
+    pub model: ModelArg,
+    /// Exercise START..END in seconds, overriding the capture's events.
+    #[arg(long, value_parser = super::features::parse_span)]
+    pub exercise: Option<(f64, f64)>,
+    /// Sample skin primvars every N frames (flush and sweat change over seconds).
+    #[arg(long, default_value_t = 6)]
+    pub skin_step: usize,
+    /// Leave out the internal organs layer.
+    #[arg(long)]
+    pub no_anatomy: bool,
+    /// Leave out the sweat droplets layer.
+    #[arg(long)]
+    pub no_droplets: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest, Failure> {
+    let mut r = AuthorRequest::new(CaptureInput::File(args.capture.clone()), args.base.clone(), args.out.clone());
+    if let Some(s) = &args.subject {
+        r.profile = fatigue_physiology::Profile::from_toml_file(s)?;
+        r.profile_source = Some(s.clone());
+    }
+    r.motion = match &args.mocap {
+        Some(p) => MotionSource::Bvh { path: p.clone(), joint_map: args.joint_map.clone(), scale: args.mocap_scale },
+        None => MotionSource::Rest,
+    };
+    if let Some(fps) = args.fps {
+        if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+            return Err(Failure::input(format!("--fps {fps} must be in (0, 1000]")));
+        }
+    }
+    r.fps = args.fps;
+    r.chest = match args.chest {
+        ChestArg::Points => ChestMode::Points,
+        ChestArg::Blendshapes => ChestMode::BlendShapes,
+    };
+    r.model = match args.model {
+        ModelArg::Data => Model::Data,
+        ModelArg::Sine => Model::Sine,
+    };
+    r.mocap_offset_s = args.mocap_offset;
+    r.read_options.exercise_s = args.exercise;
+    r.skin_step = args.skin_step.max(1);
+    r.anatomy = !args.no_anatomy;
+    r.droplets = !args.no_droplets;
+    r.show_progress = verbosity.progress() && !args.json;
+    Ok(r)
+}
+
+pub fn print_summary(summary: &AuthorSummary, json: bool, verbosity: Verbosity) {
+    if json {
+        println!("{}", serde_json::to_string_pretty(summary).unwrap_or_default());
+        return;
+    }
+    if verbosity.quiet {
+        return;
+    }
+    println!("{}: {} frames at {} fps ({:.1} s) in {:.1} s", summary.out.display(), summary.frames, summary.fps, summary.duration_s, summary.seconds);
+    for (name, bytes) in &summary.layers {
+        println!("  {name:<16} {:>10.1} kB", *bytes as f64 / 1024.0);
+    }
+    if !summary.measured.is_empty() {
+        println!("  measured : {}", summary.measured.join(", "));
+    }
+    if !summary.estimated.is_empty() {
+        println!("  estimated: {}", summary.estimated.join(", "));
+    }
+    let shown = if verbosity.verbose > 0 { summary.warnings.len() } else { summary.warnings.len().min(5) };
+    for w in &summary.warnings[..shown] {
+        println!("  warning: {w}");
+    }
+    if shown < summary.warnings.len() {
+        println!("  ... {} more warning(s) (-v shows all)", summary.warnings.len() - shown);
+    }
+    println!("  open: {}", summary.out.join(fatigue_author::shot::SHOT_LAYER).display());
+}
+
+pub fn run(args: AuthorArgs, verbosity: Verbosity) -> Result<i32, Failure> {
+    let request = request(&args, verbosity)?;
+    let summary = pipeline::author(&request)?;
+    print_summary(&summary, args.json, verbosity);
+    Ok(EXIT_OK)
+}

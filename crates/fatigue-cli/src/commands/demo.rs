@@ -1,0 +1,65 @@
+use crate::{Failure, Verbosity, EXIT_OK};
+use clap::Args;
+use fatigue_author::pipeline::{self, AuthorRequest, CaptureInput, MotionSource};
+use fatigue_motion::procedural::{Exercise as Motion, MotionOptions};
+use fatigue_physiology::synth::{Exercise, SynthOptions};
+use std::path::PathBuf;
+
+/// The embedded default character (scenes/character.usda, made by `fatigue-usd character`).
+pub const DEFAULT_CHARACTER: &str = include_str!("../../../../scenes/character.usda");
+
+/// A whole shot from nothing: the procedural character, a synthetic capture and a
+/// built-in exercise motion, authored like a real take.
+#[derive(Args, Debug)]
+#[command(after_help = "Example:\n  fatigue-usd demo --out shot && usdview shot/shot.usda")]
+pub struct DemoArgs {
+    #[arg(long)]
+    pub out: PathBuf,
+    /// jumping-jacks, squats or stairs.
+    #[arg(long, default_value = "jumping-jacks")]
+    pub exercise: String,
+    /// Exercise seconds (plus 20 s idle before and 40 s cool-down after).
+    #[arg(long, default_value_t = 60.0)]
+    pub duration: f64,
+    #[arg(long, default_value_t = 24.0)]
+    pub fps: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: DemoArgs, verbosity: Verbosity) -> Result<i32, Failure> {
+    let exercise: Exercise = args.exercise.parse()?;
+    let synth = SynthOptions { exercise, idle_s: 20.0, duration_s: args.duration, cooldown_s: 40.0, noise: 0.2, seed: args.seed, ..SynthOptions::default() };
+    synth.validate()?;
+    let (capture, truth) = fatigue_physiology::synth::synthesize(&synth);
+    // The base asset goes beside the shot, in its own folder, like a studio asset would.
+    let base_dir = args.out.join("character");
+    std::fs::create_dir_all(&base_dir).map_err(|e| Failure::input(format!("{}: {e}", base_dir.display())))?;
+    let base = base_dir.join("character.usda");
+    if std::fs::read_to_string(&base).ok().as_deref() != Some(DEFAULT_CHARACTER) {
+        let temp = base_dir.join(".character.usda.partial");
+        std::fs::write(&temp, DEFAULT_CHARACTER).map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
+        std::fs::rename(&temp, &base).map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
+    }
+    let motion = MotionOptions {
+        exercise: match exercise {
+            Exercise::JumpingJacks => Motion::JumpingJacks,
+            Exercise::Squats => Motion::Squats,
+            Exercise::Stairs => Motion::StairStepping,
+        },
+        fps: args.fps,
+        idle_s: (truth.exercise_start_s - truth.mocap_start_s).max(0.0),
+        exercise_s: truth.exercise_end_s - truth.exercise_start_s,
+        cooldown_s: synth.cooldown_s,
+        ..MotionOptions::default()
+    };
+    let mut request = AuthorRequest::new(CaptureInput::InMemory { capture: Box::new(capture), label: format!("synthetic capture (seed {})", args.seed) }, base, args.out.clone());
+    request.motion = MotionSource::Procedural(motion);
+    request.fps = Some(args.fps);
+    request.show_progress = verbosity.progress() && !args.json;
+    let summary = pipeline::author(&request)?;
+    super::author::print_summary(&summary, args.json, verbosity);
+    Ok(EXIT_OK)
+}

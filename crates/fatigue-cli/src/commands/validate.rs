@@ -1,0 +1,31 @@
+use crate::{Failure, Verbosity, EXIT_CHECK_FAILED, EXIT_OK};
+use clap::Args;
+use std::path::PathBuf;
+
+/// Validate a shot: UsdValidation on the composed stage plus fatigue-usd's own rules
+/// (overs land on prims the base defines, point counts match, SkelAnimation arrays match
+/// joints, units match the base, no absolute paths).
+#[derive(Args, Debug)]
+#[command(after_help = "Example:\n  fatigue-usd validate shot/shot.usda\n\
+                        Exit 0 when it passes, 1 when a check fails, 2 on error.")]
+pub struct ValidateArgs {
+    pub shot: PathBuf,
+    /// How many time samples per attribute the size checks read (evenly spread).
+    #[arg(long, default_value_t = 16)]
+    pub samples: usize,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: ValidateArgs, verbosity: Verbosity) -> Result<i32, Failure> {
+    let report = fatigue_pxr::with_pxr(|pxr| fatigue_pxr::validate_shot(pxr, &args.shot, args.samples))?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "passed": report.passed(), "report": report })).unwrap_or_default());
+    } else if !verbosity.quiet {
+        for f in &report.findings {
+            println!("{:<7} {}: {}", f.severity, f.check, f.message);
+        }
+        println!("{}: {} ({} fatigue layer(s) checked)", args.shot.display(), if report.passed() { "passed" } else { "FAILED" }, report.layers_checked.len());
+    }
+    Ok(if report.passed() { EXIT_OK } else { EXIT_CHECK_FAILED })
+}

@@ -1,0 +1,152 @@
+//! Blood volume pulse (photoplethysmograph): clean, peaks, rate, process.
+//!
+//! Systolic peaks by the two-moving-average method of Elgendi et al. 2013 (PLoS ONE 8(10),
+//! "Systolic peak detection in acceleration photoplethysmograms"): on the squared positive part of
+//! the band-passed pulse, blocks where a 111 ms average exceeds a 667 ms average hold one peak.
+//! The onset (foot) of each pulse is the minimum between the previous peak and this one.
+
+use crate::features::BvpFeatures;
+use crate::filters::{self, bandpass, moving_average, sosfiltfilt};
+
+/// Zero-phase 0.5-8 Hz band-pass (Butterworth, order 2 each side): keeps the pulse and its
+/// dicrotic notch, drops drift and sensor noise.
+pub fn clean(signal: &[f64], rate_hz: f64) -> Vec<f64> {
+    sosfiltfilt(&bandpass(2, 0.5, 8.0, rate_hz), signal)
+}
+
+/// Systolic peak indices, ascending.
+pub fn peaks(cleaned: &[f64], rate_hz: f64) -> Vec<usize> {
+    let squared: Vec<f64> = cleaned
+        .iter()
+        .map(|v| if *v > 0.0 { v * v } else { 0.0 })
+        .collect();
+    let peak_avg = moving_average(&squared, ((0.111 * rate_hz).round() as usize).max(1));
+    let beat_avg = moving_average(&squared, ((0.667 * rate_hz).round() as usize).max(1));
+    let offset = 0.02 * squared.iter().sum::<f64>() / squared.len().max(1) as f64;
+    let min_width = (0.111 * rate_hz).round() as usize;
+    // At most 220 beats a minute.
+    let min_delay = (60.0 / 220.0 * rate_hz) as usize;
+    let mut out: Vec<usize> = Vec::new();
+    let mut i = 0;
+    while i < squared.len() {
+        if peak_avg[i] > beat_avg[i] + offset {
+            let start = i;
+            while i < squared.len() && peak_avg[i] > beat_avg[i] + offset {
+                i += 1;
+            }
+            if i - start >= min_width.max(1) {
+                let peak = (start..i)
+                    .max_by(|&a, &b| cleaned[a].total_cmp(&cleaned[b]))
+                    .unwrap_or(start);
+                match out.last() {
+                    Some(&last) if peak - last < min_delay => {
+                        if cleaned[peak] > cleaned[last] {
+                            if let Some(slot) = out.last_mut() {
+                                *slot = peak;
+                            }
+                        }
+                    }
+                    _ => out.push(peak),
+                }
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Pulse onset (foot) before each peak: the minimum since the previous peak (or 0.6 s before).
+pub fn onsets(cleaned: &[f64], peaks: &[usize], rate_hz: f64) -> Vec<usize> {
+    let lookback = (0.6 * rate_hz) as usize;
+    peaks
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| {
+            let lo = if k == 0 {
+                p.saturating_sub(lookback)
+            } else {
+                peaks[k - 1].max(p.saturating_sub(lookback))
+            };
+            (lo..=p)
+                .min_by(|&a, &b| cleaned[a].total_cmp(&cleaned[b]))
+                .unwrap_or(p)
+        })
+        .collect()
+}
+
+/// Pulse rate per pulse (bpm), from the interval before each peak (the first takes the next).
+pub fn rate(peaks: &[usize], rate_hz: f64) -> Vec<f64> {
+    if peaks.len() < 2 {
+        return vec![0.0; peaks.len()];
+    }
+    (0..peaks.len())
+        .map(|i| {
+            let j = i.max(1);
+            60.0 * rate_hz / (peaks[j] - peaks[j - 1]) as f64
+        })
+        .collect()
+}
+
+/// All BVP features for a repaired channel.
+pub fn process(samples: &[f64], rate_hz: f64, start_s: f64) -> BvpFeatures {
+    let cleaned = clean(samples, rate_hz);
+    let peak_idx = peaks(&cleaned, rate_hz);
+    let onset_idx = onsets(&cleaned, &peak_idx, rate_hz);
+    let rate_bpm = rate(&peak_idx, rate_hz);
+    let to_s = |i: &usize| start_s + *i as f64 / rate_hz;
+    BvpFeatures {
+        pulse_onsets_s: onset_idx.iter().map(to_s).collect(),
+        pulse_peaks_s: peak_idx.iter().map(to_s).collect(),
+        amplitude: peak_idx
+            .iter()
+            .zip(&onset_idx)
+            .map(|(&p, &o)| cleaned[p] - cleaned[o])
+            .collect(),
+        rate_bpm_median: filters::median(&rate_bpm),
+        rate_bpm,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_pulses_of_a_synthetic_pleth() {
+        let rate = 64.0;
+        let hr = 72.0;
+        let n = (rate * 60.0) as usize;
+        // Skewed pulse: fast upstroke, slow decay, plus drift.
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / rate;
+                let phase = (t * hr / 60.0).fract();
+                let pulse = if phase < 0.15 {
+                    phase / 0.15
+                } else {
+                    (-(phase - 0.15) * 5.0).exp()
+                };
+                pulse * 50.0 + 20.0 * (0.05 * t).sin()
+            })
+            .collect();
+        let f = process(&x, rate, 10.0);
+        assert!(
+            (f.pulse_peaks_s.len() as i64 - 72).abs() <= 1,
+            "{}",
+            f.pulse_peaks_s.len()
+        );
+        assert!(
+            (f.rate_bpm_median - hr).abs() < 1.5,
+            "{}",
+            f.rate_bpm_median
+        );
+        assert!(f.pulse_peaks_s[0] >= 10.0);
+        assert!(f.amplitude.iter().skip(1).all(|a| *a > 20.0));
+        assert!(f
+            .pulse_onsets_s
+            .iter()
+            .zip(&f.pulse_peaks_s)
+            .all(|(o, p)| o <= p));
+    }
+}

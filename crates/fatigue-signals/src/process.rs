@@ -1,0 +1,287 @@
+//! Conditioning plus features for every channel a capture has, channels in parallel.
+
+use crate::capture::{Capture, Channel, EventKind, Role};
+use crate::error::SignalError;
+use crate::features::{EkgFeatures, Features};
+use crate::options::ProcessOptions;
+use crate::quality::{self, Unusable};
+use crate::{bvp, ekg, events, filters, gsr, resp, temp};
+
+/// What one channel's conditioning gives: features or why there are none, and warnings.
+struct Outcome<T> {
+    features: Option<T>,
+    warnings: Vec<String>,
+}
+
+/// Repair a channel and run `f` on it; an unusable channel becomes a warning, not an error, so
+/// the rest of the capture still yields features.
+fn run<T>(
+    channel: Option<&Channel>,
+    min_seconds: f64,
+    f: impl FnOnce(&Channel, &[f64]) -> T,
+) -> Outcome<T> {
+    let Some(channel) = channel else {
+        return Outcome {
+            features: None,
+            warnings: Vec::new(),
+        };
+    };
+    match quality::repair(channel, min_seconds) {
+        Ok(repaired) => Outcome {
+            features: Some(f(channel, &repaired.samples)),
+            warnings: repaired.warnings,
+        },
+        Err(why) => Outcome {
+            features: None,
+            warnings: vec![unusable_warning(channel, &why)],
+        },
+    }
+}
+
+fn unusable_warning(channel: &Channel, why: &Unusable) -> String {
+    format!("channel '{}': {why}; skipped", channel.name)
+}
+
+/// Every feature for every conditioned channel. Fails only when no channel is usable.
+pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, SignalError> {
+    let ekg_channel = match &options.ekg_channel {
+        Some(name) => Some(
+            capture
+                .channels
+                .iter()
+                .find(|c| &c.name == name)
+                .ok_or_else(|| SignalError::Invalid {
+                    path: capture.source.clone(),
+                    message: format!(
+                        "no channel named '{name}' (channels: {})",
+                        capture
+                            .channels
+                            .iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })?,
+        ),
+        None => capture.channel(Role::Ekg),
+    };
+    let exercise_s = options.exercise_s.or_else(|| {
+        let start = capture.event(EventKind::ExerciseStart)?.time_s;
+        let end = capture
+            .event(EventKind::ExerciseEnd)
+            .map_or(capture.end_s(), |e| e.time_s);
+        Some((start, end))
+    });
+    let ekg_rate_ok =
+        ekg_channel.is_none_or(|c| c.rate_hz >= 2.0 * options.ekg_band_hz.1.min(25.0) + 1.0);
+    if !ekg_rate_ok {
+        let c = ekg_channel.expect("checked above");
+        return Err(SignalError::Channel {
+            path: capture.source.clone(),
+            channel: c.name.clone(),
+            message: format!(
+                "{} Hz is too slow for QRS detection (needs at least 51 Hz)",
+                c.rate_hz
+            ),
+        });
+    }
+    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = rayon::join(
+        || {
+            rayon::join(
+                || run(ekg_channel, 2.0, |c, x| ekg_features(c, x, options)),
+                || {
+                    run(capture.channel(Role::Bvp), 3.0, |c, x| {
+                        bvp::process(x, c.rate_hz, c.start_s)
+                    })
+                },
+            )
+        },
+        || {
+            rayon::join(
+                || {
+                    rayon::join(
+                        || {
+                            run(capture.channel(Role::Gsr), 2.0, |c, x| {
+                                gsr::process(x, c.rate_hz, c.start_s)
+                            })
+                        },
+                        || {
+                            run(capture.channel(Role::Resp), 5.0, |c, x| {
+                                resp::process(x, c.rate_hz, c.start_s)
+                            })
+                        },
+                    )
+                },
+                || {
+                    run(capture.channel(Role::Temp), 1.0, |c, x| {
+                        temp::process(
+                            x,
+                            c.rate_hz,
+                            c.start_s,
+                            exercise_s.map(|e| e.0),
+                            options.temp_baseline_s,
+                        )
+                    })
+                },
+            )
+        },
+    );
+    let mut warnings = Vec::new();
+    for w in [
+        ekg_out.warnings,
+        bvp_out.warnings,
+        gsr_out.warnings,
+        resp_out.warnings,
+        temp_out.warnings,
+    ] {
+        warnings.extend(w);
+    }
+    let features = Features {
+        duration_s: capture.end_s(),
+        ekg: ekg_out.features,
+        bvp: bvp_out.features,
+        gsr: gsr_out.features,
+        resp: resp_out.features,
+        temp: temp_out.features,
+        exercise_s,
+        mocap_start_s: capture
+            .event(EventKind::MocapStart)
+            .map(|e| e.time_s)
+            .or_else(|| {
+                capture
+                    .channel(Role::Ttl)
+                    .and_then(|t| events::rising_edge(t, options.ttl_threshold_v))
+            }),
+        warnings,
+    };
+    let conditioned = [
+        features.ekg.is_some(),
+        features.bvp.is_some(),
+        features.gsr.is_some(),
+        features.resp.is_some(),
+        features.temp.is_some(),
+    ];
+    let has_conditionable = capture
+        .channels
+        .iter()
+        .any(|c| !matches!(c.role, Role::Other | Role::Ttl));
+    if !conditioned.iter().any(|c| *c) && has_conditionable {
+        return Err(SignalError::Invalid {
+            path: capture.source.clone(),
+            message: format!("nothing usable left: {}", features.warnings.join("; ")),
+        });
+    }
+    if !has_conditionable {
+        return Err(SignalError::Invalid {
+            path: capture.source.clone(),
+            message: "no EKG, BVP, GSR, respiration or temperature channel".into(),
+        });
+    }
+    Ok(features)
+}
+
+fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) -> EkgFeatures {
+    let rate = channel.rate_hz;
+    let cleaned = ekg::clean(samples, rate, options);
+    let found = ekg::peaks(&cleaned, rate);
+    let series = ekg::rate(&found, rate);
+    let amplitudes = ekg::qrs_amplitudes(&cleaned, &series.peaks, rate);
+    let ok_hr: Vec<f64> = series
+        .hr_bpm
+        .iter()
+        .zip(&series.ok)
+        .filter(|(_, ok)| **ok)
+        .map(|(h, _)| *h)
+        .collect();
+    EkgFeatures {
+        channel: channel.name.clone(),
+        r_peaks_s: series.peaks.iter().map(|&p| channel.time_of(p)).collect(),
+        qrs_amplitude_uv: amplitudes,
+        beat_ok: series.ok,
+        ibi_ms: series.ibi_ms,
+        hr_bpm_median: filters::median(if ok_hr.is_empty() {
+            &series.hr_bpm
+        } else {
+            &ok_hr
+        }),
+        hr_bpm: series.hr_bpm,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn capture(channels: Vec<Channel>) -> Capture {
+        Capture {
+            source: "mem.csv".into(),
+            format: "test".into(),
+            channels,
+            events: Vec::new(),
+        }
+    }
+
+    fn channel(name: &str, role: Role, samples: Vec<f64>) -> Channel {
+        Channel {
+            name: name.into(),
+            role,
+            unit: "au".into(),
+            rate_hz: 100.0,
+            start_s: 0.0,
+            samples,
+        }
+    }
+
+    #[test]
+    fn dropouts_are_warned_and_never_reach_features() {
+        let mut resp: Vec<f64> = (0..6000)
+            .map(|i| (i as f64 * 2.0 * std::f64::consts::PI * 0.25 / 100.0).sin())
+            .collect();
+        for v in &mut resp[1000..1050] {
+            *v = f64::NAN;
+        }
+        let gsr = vec![3.0; 6000];
+        let f = process(
+            &capture(vec![
+                channel("resp", Role::Resp, resp),
+                channel("gsr", Role::Gsr, gsr),
+            ]),
+            &ProcessOptions::default(),
+        )
+        .unwrap();
+        let r = f.resp.unwrap();
+        assert!(r.signal.iter().all(|v| v.is_finite()));
+        assert!((r.rate_bpm_median - 15.0).abs() < 1.0);
+        assert!(
+            f.warnings
+                .iter()
+                .any(|w| w.contains("'resp'") && w.contains("10.000-10.500 s")),
+            "{:?}",
+            f.warnings
+        );
+        assert!(f.gsr.is_none());
+        assert!(
+            f.warnings
+                .iter()
+                .any(|w| w.contains("'gsr'") && w.contains("flat")),
+            "{:?}",
+            f.warnings
+        );
+    }
+
+    #[test]
+    fn nothing_usable_is_an_error_naming_the_file() {
+        let e = process(
+            &capture(vec![channel("gsr", Role::Gsr, vec![f64::NAN; 500])]),
+            &ProcessOptions::default(),
+        )
+        .unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.starts_with("mem.csv:")
+                && text.contains("nothing usable")
+                && text.contains("'gsr'"),
+            "{text}"
+        );
+    }
+}

@@ -1,0 +1,93 @@
+//! One reader per file family; [`read_capture`] picks among them by what the path is.
+
+pub mod biograph;
+pub mod csv;
+pub mod e4;
+pub mod edf;
+pub mod wfdb;
+
+use crate::capture::{Capture, Event, EventKind, Role};
+use crate::error::SignalError;
+use crate::options::ReadOptions;
+use std::path::Path;
+
+/// Read any supported capture: a .csv/.tsv/.txt file (project format, generic, or one BioGraph
+/// Infiniti export), a folder of BioGraph exports, an E4 session folder, a WFDB record by its
+/// .hea, an EDF/EDF+/BDF file. Then apply the options that concern every format: the exercise
+/// override, and the mocap start from the TTL channel's first rising edge.
+pub fn read_capture(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
+    let mut capture = if path.is_dir() {
+        if e4::is_session(path) {
+            e4::read(path, options)?
+        } else if biograph::is_export_folder(path) {
+            biograph::read(path, options)?
+        } else {
+            return Err(SignalError::Invalid {
+                path: path.to_path_buf(),
+                message: "folder is neither an Empatica E4 session (no BVP.csv or EDA.csv) nor \
+                          a folder of BioGraph Infiniti exports"
+                    .into(),
+            });
+        }
+    } else {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        match ext.as_str() {
+            "csv" | "tsv" | "txt" if biograph::sniff(path).is_some() => {
+                biograph::read(path, options)?
+            }
+            "csv" | "tsv" | "txt" => csv::read(path, options)?,
+            "hea" => wfdb::read(path, options)?,
+            "edf" | "bdf" | "rec" => edf::read(path, options)?,
+            other => {
+                if !path.exists() {
+                    return Err(SignalError::Io {
+                        path: path.to_path_buf(),
+                        source: std::io::ErrorKind::NotFound.into(),
+                    });
+                }
+                return Err(SignalError::Invalid {
+                    path: path.to_path_buf(),
+                    message: format!("unknown capture type '.{other}' (expected .csv, .tsv, .hea, .edf, .bdf or an E4 folder)"),
+                });
+            }
+        }
+    };
+    capture.source = path.to_path_buf();
+    apply_common_options(&mut capture, options);
+    Ok(capture)
+}
+
+fn apply_common_options(capture: &mut Capture, options: &ReadOptions) {
+    if let Some((start, end)) = options.exercise_s {
+        capture
+            .events
+            .retain(|e| !matches!(e.kind, EventKind::ExerciseStart | EventKind::ExerciseEnd));
+        capture.events.push(Event {
+            time_s: start,
+            kind: EventKind::ExerciseStart,
+            label: "exercise start (option)".into(),
+        });
+        capture.events.push(Event {
+            time_s: end,
+            kind: EventKind::ExerciseEnd,
+            label: "exercise end (option)".into(),
+        });
+    }
+    if capture.event(EventKind::MocapStart).is_none() {
+        if let Some(t) = capture
+            .channel(Role::Ttl)
+            .and_then(|ttl| crate::events::rising_edge(ttl, options.ttl_threshold_v))
+        {
+            capture.events.push(Event {
+                time_s: t,
+                kind: EventKind::MocapStart,
+                label: "TTL rising edge".into(),
+            });
+        }
+    }
+    capture.events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+}
