@@ -360,7 +360,14 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                     }
                 })
                 .collect();
-            chest::write_points_layer(pxr, &staged.path("chest.usdc"), &basics, "chest", &tracks, &progress)?;
+            let chest_options = fatigue_rig::chest::ChestOptions::default();
+            let rest = serde_json::json!({
+                "lungRestVolumeLitres": lung_rest,
+                "heartRestVolumeMillilitres": heart_rest,
+                "ribFraction": chest_options.rib_fraction,
+                "heartWallFraction": chest_options.heart_wall_fraction,
+            });
+            chest::write_points_layer(pxr, &staged.path("chest.usdc"), &basics, "chest", &tracks, Some(rest), &progress)?;
         }
         ChestMode::BlendShapes => {
             let Some(skel_root) = &skel_root else {

@@ -54,8 +54,11 @@ pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[Po
     Ok(())
 }
 
-pub fn write_points_layer(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, name: &str, tracks: &[PointsTrack<'_>], progress: &ProgressBar) -> Result<(), PxrError> {
-    let layer = basics.create_layer(pxr, path, name)?;
+/// A layer of point tracks. `extra` goes into customLayerData (e.g. the rest volumes the
+/// displacements are relative to).
+pub fn write_points_layer(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, name: &str, tracks: &[PointsTrack<'_>], extra: Option<serde_json::Value>, progress: &ProgressBar) -> Result<(), PxrError> {
+    let layer = fatigue_pxr::Layer::create(pxr, path)?;
+    layer.set_metadata(pxr, &basics.metadata(name, extra))?;
     author_points(pxr, &layer, tracks, 0..basics.frame_count, 0.0, progress)?;
     layer.save()?;
     Ok(())

@@ -18,9 +18,15 @@ pub struct DemoArgs {
     /// jumping-jacks, squats or stairs.
     #[arg(long, default_value = "jumping-jacks")]
     pub exercise: String,
-    /// Exercise seconds (plus 20 s idle before and 40 s cool-down after).
+    /// Exercise seconds.
     #[arg(long, default_value_t = 60.0)]
     pub duration: f64,
+    /// Resting seconds before the exercise.
+    #[arg(long, default_value_t = 20.0)]
+    pub idle: f64,
+    /// Recovery seconds after the exercise.
+    #[arg(long, default_value_t = 40.0)]
+    pub cooldown: f64,
     #[arg(long, default_value_t = 24.0)]
     pub fps: f64,
     #[arg(long, default_value_t = 1)]
@@ -31,7 +37,7 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs, verbosity: Verbosity) -> Result<i32, Failure> {
     let exercise: Exercise = args.exercise.parse()?;
-    let synth = SynthOptions { exercise, idle_s: 20.0, duration_s: args.duration, cooldown_s: 40.0, noise: 0.2, seed: args.seed, ..SynthOptions::default() };
+    let synth = SynthOptions { exercise, idle_s: args.idle, duration_s: args.duration, cooldown_s: args.cooldown, noise: 0.2, seed: args.seed, ..SynthOptions::default() };
     synth.validate()?;
     let (capture, truth) = fatigue_physiology::synth::synthesize(&synth);
     // The base asset goes beside the shot, in its own folder, like a studio asset would.
