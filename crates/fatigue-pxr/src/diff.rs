@@ -28,7 +28,7 @@ pub fn diff_layers(pxr: &Pxr<'_>, a: &Path, b: &Path, tolerance: f64) -> Result<
     };
     let (la, lb) = (open(a)?, open(b)?);
     let mut d = Differ { pxr, tolerance, out: Vec::new() };
-    d.compare_info(pxr, "/", &la.getattr("pseudoRoot").context(|| "pseudoRoot".into())?, &lb.getattr("pseudoRoot").context(|| "pseudoRoot".into())?, &["subLayers", "customLayerData"])?;
+    d.compare_info(pxr, "/", &la.getattr("pseudoRoot").context(|| "pseudoRoot".into())?, &lb.getattr("pseudoRoot").context(|| "pseudoRoot".into())?, &["subLayers", "subLayerOffsets"])?;
     let subs = |l: &Bound<'_, PyAny>| l.getattr("subLayerPaths").and_then(|s| s.extract::<Vec<String>>()).context(|| "subLayerPaths".into());
     let (sa, sb) = (subs(&la)?, subs(&lb)?);
     if sa != sb {
@@ -52,7 +52,10 @@ impl<'py> Differ<'_, 'py> {
     fn names(spec: &Bound<'py, PyAny>, field: &str) -> Result<Vec<String>, PxrError> {
         let children = spec.getattr(field).context(|| format!("reading {field}"))?;
         let keys = children.call_method0("keys").context(|| format!("reading {field}"))?;
-        let mut names: Vec<String> = keys.extract().context(|| format!("reading {field}"))?;
+        let mut names: Vec<String> = Vec::new();
+        for key in keys.try_iter().context(|| format!("reading {field}"))? {
+            names.push(key.and_then(|k| k.extract()).context(|| format!("reading {field}"))?);
+        }
         names.sort();
         Ok(names)
     }
@@ -132,7 +135,10 @@ impl<'py> Differ<'_, 'py> {
     /// Time samples: the same times, and values equal within tolerance at each.
     fn compare_time_samples(&mut self, path: &str, a: &Bound<'py, PyAny>, b: &Bound<'py, PyAny>) -> Result<(), PxrError> {
         let times = |d: &Bound<'py, PyAny>| -> Result<Vec<f64>, PxrError> {
-            let mut t: Vec<f64> = d.call_method0("keys").and_then(|k| k.extract()).context(|| format!("{path}: time samples"))?;
+            let mut t: Vec<f64> = Vec::new();
+            for key in d.call_method0("keys").and_then(|k| k.try_iter()).context(|| format!("{path}: time samples"))? {
+                t.push(key.and_then(|k| k.extract()).context(|| format!("{path}: time samples"))?);
+            }
             t.sort_by(f64::total_cmp);
             Ok(t)
         };
