@@ -6,7 +6,9 @@
 //! once. It is the library behind `fatigue-usd author`/`demo` and the Python API.
 
 pub mod character;
+pub mod clips;
 pub mod layers;
 pub mod output;
 pub mod pipeline;
 pub mod shot;
+pub mod texture;

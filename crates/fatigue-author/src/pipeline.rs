@@ -104,7 +104,22 @@ pub struct AuthorRequest {
     pub droplets: bool,
     /// Frames to author when the shot has no mocap (None: the whole capture).
     pub frame_count: Option<usize>,
+    /// Heavy samples go into value clips of this many frames (0: one layer each).
+    pub chunk_frames: usize,
+    /// Which part of the shot this run writes (whole, some chunks, or the rest).
+    pub part: RunPart,
     pub show_progress: bool,
+}
+
+/// What a run writes: farm nodes each write some chunks (`--frames A:B`), then one
+/// `--assemble` writes everything else and the clip metadata that ties them together.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RunPart {
+    Whole,
+    /// Only the clip chunks starting in these frames.
+    Chunks(std::ops::Range<usize>),
+    /// Everything but the chunks, which must already be in `--out/clips`.
+    Assemble,
 }
 
 /// The capture: a file/folder to read, or one already in memory (synthetic).
@@ -132,6 +147,8 @@ impl AuthorRequest {
             anatomy: true,
             droplets: true,
             frame_count: None,
+            chunk_frames: crate::clips::DEFAULT_CHUNK_FRAMES,
+            part: RunPart::Whole,
             show_progress: false,
         }
     }
@@ -264,6 +281,9 @@ fn face_shapes(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -> Vec<chest:
     shapes
 }
 
+/// Side of the square flush-mask texture, texels.
+const FLUSH_TEXTURE_SIZE: usize = 512;
+
 /// Run the whole job into `request.out`.
 pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     let started = Instant::now();
@@ -291,13 +311,17 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     let planned: Vec<&str> = layers::LAYER_ORDER.iter().copied().chain([shot::ROOT_LAYER, shot::SHOT_LAYER]).collect();
     let protected = vec![request.base.clone()];
     let mut staged = StagedOutput::prepare(&request.out, &protected, &planned)?;
+    let plan = clip_plan(request, frame_count)?;
+    let writes_layers = plan.write_layers;
     let mut sublayers: Vec<String> = Vec::new();
     let mut warnings: Vec<String> = features.warnings.clone();
     warnings.extend(params_warnings(&params));
 
     // state: FatigueAPI on the root.
     let root_prim = character.root.clone();
-    state::write(pxr, &staged.path("state.usda"), &basics, &root_prim, &params, model_token(request.model))?;
+    if writes_layers {
+        state::write(pxr, &staged.path("state.usda"), &basics, &root_prim, &params, model_token(request.model))?;
+    }
     sublayers.push("state.usda".into());
 
     let skel_root = character.skel_root.clone();
@@ -315,7 +339,9 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                 }
             }
         }
-        face_channels = face::write(pxr, &staged.path("face.usda"), &basics, skel_root, &character.meshes, &added, &params)?;
+        if writes_layers {
+            face_channels = face::write(pxr, &staged.path("face.usda"), &basics, skel_root, &character.meshes, &added, &params)?;
+        }
         face_added = added.iter().map(|a| (a.mesh, a.shapes.iter().map(|s| (s.name.clone(), format!("{}/{}", character.meshes[a.mesh].path, s.name))).collect())).collect();
         sublayers.push("face.usda".into());
     } else {
@@ -324,15 +350,26 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
 
     // skin: flush and sweat primvars, masks, materials.
     let mut skin_meshes = Vec::new();
-    for (mesh, r) in character.meshes.iter().zip(&regions) {
+    for (mesh_index, (mesh, r)) in character.meshes.iter().zip(&regions).enumerate() {
+        // The flush mask in UV space, beside the layers (textures/<mesh>_flush_mask.exr).
+        let flush_texture = match crate::texture::rasterize_uv_mask(mesh, &r.flush, FLUSH_TEXTURE_SIZE) {
+            Some(image) => {
+                let name = format!("textures/flush_mask_{mesh_index}.exr");
+                if writes_layers {
+                    crate::texture::write_exr_mask(&staged.path(&name), &image, FLUSH_TEXTURE_SIZE).map_err(AuthorError::Input)?;
+                }
+                Some(format!("./{name}"))
+            }
+            None => None,
+        };
         let surface = match &mesh.material {
             Some(m) => fatigue_pxr::read_preview_surfaces(pxr, &request.base, m)?.into_iter().next(),
             None => None,
         };
         let masks: Vec<(&'static str, Vec<f32>)> = r.regions().iter().map(|(n, w, _)| (*n, w.to_vec())).collect();
-        skin_meshes.push(skin::SkinMesh { path: &mesh.path, point_count: mesh.points.len(), masks, flush_mask: r.flush.clone(), sweat_mask: sweat_mask(r), surface, flush_texture: None });
+        skin_meshes.push(skin::SkinMesh { path: &mesh.path, point_count: mesh.points.len(), masks, flush_mask: r.flush.clone(), sweat_mask: sweat_mask(r), surface, flush_texture });
     }
-    skin::write(pxr, &staged.path("skin.usdc"), &basics, &skin_meshes, &params, request.skin_step)?;
+    skin::write(pxr, &mut staged, "skin.usdc", &basics, &skin_meshes, &params, request.skin_step, &plan)?;
     sublayers.push("skin.usdc".into());
 
     // chest: the organ model's displacement of the rest points.
@@ -367,14 +404,16 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                 "ribFraction": chest_options.rib_fraction,
                 "heartWallFraction": chest_options.heart_wall_fraction,
             });
-            chest::write_points_layer(pxr, &staged.path("chest.usdc"), &basics, "chest", &tracks, Some(rest), &progress)?;
+            chest::write_points_layer(pxr, &mut staged, "chest.usdc", &basics, "chest", &tracks, Some(rest), &plan, &progress)?;
         }
         ChestMode::BlendShapes => {
             let Some(skel_root) = &skel_root else {
                 return Err(input_err!("{}: --chest blendshapes needs a skinned character under a SkelRoot; use --chest points", request.base.display()));
             };
             let shapes = ChestShapes { character: &character, models: &chest_models, face_channels: &face_channels, face_added: &face_added };
-            write_chest_blend_shapes(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
+            if writes_layers {
+                write_chest_blend_shapes(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
+            }
         }
     }
     progress.finish_and_clear();
@@ -395,7 +434,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
             let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
             let organs = organ_tracks(&anatomy_model, &params);
             let progress = progress_bar(request.show_progress, frame_count as u64, "anatomy");
-            anatomy::write(pxr, &staged.path("anatomy.usdc"), &basics, &parent, organs, binding.as_ref(), &progress)?;
+            anatomy::write(pxr, &mut staged, "anatomy.usdc", &basics, &parent, organs, binding.as_ref(), &plan, &progress)?;
             progress.finish_and_clear();
             sublayers.push("anatomy.usdc".into());
         }
@@ -406,7 +445,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         if let Some((mesh, r)) = character.meshes.iter().zip(&regions).max_by_key(|(m, _)| m.points.len()) {
             let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
             let progress = progress_bar(request.show_progress, frame_count as u64, "droplets");
-            droplets::write(pxr, &staged.path("droplets.usdc"), &basics, &parent, mesh, &sweat_mask(r), &params, character.up_axis, &droplets::DropletOptions::default(), &progress)?;
+            droplets::write(pxr, &mut staged, "droplets.usdc", &basics, &parent, mesh, &sweat_mask(r), &params, character.up_axis, &droplets::DropletOptions::default(), &plan, &progress)?;
             progress.finish_and_clear();
             sublayers.push("droplets.usdc".into());
         }
@@ -417,7 +456,9 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         let mut animation = animation.clone();
         truncate_animation(&mut animation, frame_count);
         let progress = progress_bar(request.show_progress, animation.frame_count() as u64, "motion");
-        motion::write(pxr, &staged.path("motion.usdc"), &basics, skel_root, &animation, &progress)?;
+        if writes_layers {
+            motion::write(pxr, &staged.path("motion.usdc"), &basics, skel_root, &animation, &progress)?;
+        }
         progress.finish_and_clear();
         sublayers.push("motion.usdc".into());
     }
@@ -438,9 +479,14 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         "measured": params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
         "estimated": params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
     });
-    shot::write_root(pxr, &staged.path(shot::ROOT_LAYER), &basics, &order, provenance)?;
-    let base_rel = relative_asset_path(&request.base, staged.final_dir());
-    shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
+    if writes_layers {
+        if plan.chunked() {
+            check_chunks_present(&request.out, &plan, &order)?;
+        }
+        shot::write_root(pxr, &staged.path(shot::ROOT_LAYER), &basics, &order, provenance)?;
+        let base_rel = relative_asset_path(&request.base, staged.final_dir());
+        shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
+    }
     let written = staged.commit()?;
     let layers = written.iter().map(|p| (p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), std::fs::metadata(p).map(|m| m.len()).unwrap_or(0))).collect();
     Ok(AuthorSummary {
@@ -454,6 +500,48 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         measured: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured).map(|(n, _)| n.clone()).collect(),
         estimated: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated).map(|(n, _)| n.clone()).collect(),
     })
+}
+
+/// The clip plan for this run, checking `--frames` against the chunk grid.
+fn clip_plan(request: &AuthorRequest, frame_count: usize) -> Result<crate::clips::ClipPlan, AuthorError> {
+    let mut plan = crate::clips::ClipPlan { chunk_frames: request.chunk_frames, frame_count, only_frames: None, write_layers: true };
+    match &request.part {
+        RunPart::Whole => {}
+        RunPart::Chunks(range) => {
+            if !plan.chunked() {
+                return Err(input_err!("--frames needs value clips: the take has {frame_count} frames and --chunk-frames is {} (use a smaller --chunk-frames)", request.chunk_frames));
+            }
+            let c = request.chunk_frames;
+            if range.start % c != 0 || (range.end % c != 0 && range.end < frame_count) || range.start >= frame_count {
+                return Err(input_err!("--frames {}:{} must start on a chunk boundary (a multiple of --chunk-frames {c}) and end on one or at the take's end ({frame_count})", range.start, range.end));
+            }
+            plan.only_frames = Some(range.clone());
+            plan.write_layers = false;
+        }
+        RunPart::Assemble => {
+            if !plan.chunked() {
+                return Err(input_err!("--assemble needs value clips: the take has {frame_count} frames and --chunk-frames is {}", request.chunk_frames));
+            }
+            plan.only_frames = Some(0..0);
+        }
+    }
+    Ok(plan)
+}
+
+/// `--assemble` ties together chunks earlier runs wrote: every one must be there.
+fn check_chunks_present(out: &Path, plan: &crate::clips::ClipPlan, layers: &[String]) -> Result<(), AuthorError> {
+    if plan.only_frames.as_ref().is_some_and(|r| r.is_empty()) {
+        for layer in layers.iter().filter(|l| ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(&l.as_str())) {
+            let name = layer.trim_end_matches(".usdc");
+            for (k, chunk) in plan.chunks().iter().enumerate() {
+                let file = out.join(crate::clips::chunk_name(name, k));
+                if !file.exists() {
+                    return Err(input_err!("{}: missing (frames {}:{}); run `author --frames {}:{}` first", file.display(), chunk.start, chunk.end, chunk.start, chunk.end));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Lung and heart organs get per-frame points; rib cage and spine stay at rest.

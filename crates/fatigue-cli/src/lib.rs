@@ -49,6 +49,7 @@ pub enum Command {
     Inspect(commands::inspect::InspectArgs),
     Diff(commands::diff::DiffArgs),
     Validate(commands::validate::ValidateArgs),
+    Report(commands::report::ReportArgs),
 }
 
 /// How chatty a command may be.
@@ -111,6 +112,7 @@ pub fn run(argv: Vec<String>) -> i32 {
         Command::Inspect(a) => commands::inspect::run(a, verbosity),
         Command::Diff(a) => commands::diff::run(a, verbosity),
         Command::Validate(a) => commands::validate::run(a, verbosity),
+        Command::Report(a) => commands::report::run(a, verbosity),
     };
     match result {
         Ok(code) => code,

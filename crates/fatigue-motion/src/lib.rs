@@ -4,7 +4,24 @@
 //! captured skeleton's motion, retargeting maps it onto the base asset's [`fatigue_rig::Skeleton`],
 //! and the procedural motions give the demo motion the project owns. Output is a
 //! [`SkelAnimation`], authored by the usd stage as a UsdSkelAnimation.
+//!
+//! - [`bvh`]: `read_bvh` / `parse_bvh`, forward kinematics in file units and axes.
+//! - [`c3d`]: `read_c3d` / `parse_c3d`: markers with gaps, labels, analog channels.
+//! - [`jointmap`]: presets (CMU/MotionBuilder, Rigify, Mixamo, Unreal, procedural), detection,
+//!   user TOML maps.
+//! - [`retarget`]: a BVH take onto a [`fatigue_rig::Skeleton`], resampled to the output rate.
+//! - [`procedural`]: jumping jacks, squats and stair stepping for the procedural character.
+//! - [`fk`]: skeleton-space joint transforms of an animation, as UsdSkel computes them.
 
+mod align;
 pub mod animation;
+pub mod bvh;
+pub mod c3d;
+pub mod error;
+pub mod fk;
+pub mod jointmap;
+pub mod procedural;
+pub mod retarget;
 
 pub use animation::SkelAnimation;
+pub use error::MotionError;

@@ -309,6 +309,34 @@ impl<'py> Layer<'py> {
         Ok(())
     }
 
+    /// Value clips on a prim, in the clip set `set_name` (UsdClipsAPI): `assets[i]` is active from
+    /// stage time `starts[i]`; clip times equal stage times over 0..=`last_time`; the
+    /// manifest declares the clip-valued attributes.
+    /// Give each layer its own set name: `clips` is a dictionary that composes key by key,
+    /// so two layers both writing "default" on one prim would hide the weaker one's clips.
+    #[allow(clippy::too_many_arguments)]
+    pub fn set_value_clips(&self, pxr: &Pxr<'py>, prim: &str, set_name: &str, assets: &[String], starts: &[f64], last_time: f64, manifest: &str) -> Result<(), PxrError> {
+        let ctx = || format!("{prim}: authoring value clips");
+        let spec = self.prim_spec(pxr, prim)?;
+        let py = pxr.py;
+        let asset_list = PyList::new(py, assets).context(ctx)?;
+        let asset_array = pxr.sdf.getattr("AssetPathArray").and_then(|a| a.call1((asset_list,))).context(ctx)?;
+        let active: Vec<(f64, f64)> = starts.iter().enumerate().map(|(i, &t)| (t, i as f64)).collect();
+        let active = pxr.vt.getattr("Vec2dArray").and_then(|a| a.call1((active,))).context(ctx)?;
+        let times = pxr.vt.getattr("Vec2dArray").and_then(|a| a.call1((vec![(0.0, 0.0), (last_time, last_time)],))).context(ctx)?;
+        let set = PyDict::new(py);
+        set.set_item("assetPaths", asset_array).context(ctx)?;
+        set.set_item("primPath", prim).context(ctx)?;
+        set.set_item("active", active).context(ctx)?;
+        set.set_item("times", times).context(ctx)?;
+        set.set_item("manifestAssetPath", pxr.sdf.getattr("AssetPath").and_then(|a| a.call1((manifest,))).context(ctx)?).context(ctx)?;
+        set.set_item("interpolateMissingClipValues", false).context(ctx)?;
+        let clips = PyDict::new(py);
+        clips.set_item(set_name, set).context(ctx)?;
+        spec.call_method1("SetInfo", ("clips", clips)).context(ctx)?;
+        Ok(())
+    }
+
     /// The layer as usda text (Sdf.Layer.ExportToString: the usdcat of usd-core).
     pub fn export_to_string(&self) -> Result<String, PxrError> {
         self.pxr_layer.call_method0("ExportToString").and_then(|s| s.extract()).context(|| "exporting layer to text".into())

@@ -7,10 +7,11 @@
 
 use super::chest::{author_points, PointsTrack};
 use super::ShotBasics;
-use fatigue_pxr::{AttrOptions, Pxr, PxrError, Specifier, Value, Variability};
+use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
+use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
 use glam::{DMat4, Vec3};
 use indicatif::ProgressBar;
-use std::path::Path;
 
 pub struct Organ<'a> {
     pub name: String,
@@ -35,43 +36,60 @@ pub fn anatomy_root(parent: &str) -> String {
     format!("{parent}/FatigueAnatomy")
 }
 
-pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, parent: &str, organs: Vec<Organ<'_>>, binding: Option<&OrganBinding>, progress: &ProgressBar) -> Result<(), PxrError> {
-    let layer = basics.create_layer(pxr, path, "anatomy")?;
+#[allow(clippy::too_many_arguments)]
+pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, parent: &str, organs: Vec<Organ<'_>>, binding: Option<&OrganBinding>, plan: &ClipPlan, progress: &ProgressBar) -> Result<(), PxrError> {
     let root = anatomy_root(parent);
-    layer.over(pxr, parent)?;
-    layer.prim(pxr, &root, Specifier::Def, Some("Xform"))?;
-    let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-    layer.attribute_with_default(pxr, &root, "purpose", "token", &uniform, Value::Token("guide"))?;
-    if let Some(b) = binding {
-        layer.prepend_api_schemas(pxr, &root, &["SkelBindingAPI"])?;
-        layer.relationship(pxr, &root, "skel:skeleton", &[&b.skeleton])?;
-    }
+    let prim_of = |organ: &Organ<'_>| format!("{root}/{}", organ.name);
+    let mut statics = Vec::new();
     let mut tracks = Vec::new();
     for organ in organs {
-        let prim = format!("{root}/{}", organ.name);
-        layer.prim(pxr, &prim, Specifier::Def, Some("Mesh"))?;
-        layer.attribute_with_default(pxr, &prim, "faceVertexCounts", "int[]", &AttrOptions::default(), Value::IntArray(&organ.face_vertex_counts))?;
-        layer.attribute_with_default(pxr, &prim, "faceVertexIndices", "int[]", &AttrOptions::default(), Value::IntArray(&organ.face_vertex_indices))?;
-        layer.attribute_with_default(pxr, &prim, "points", "point3f[]", &AttrOptions::default(), Value::Vec3fArray(&organ.rest_points))?;
-        layer.attribute_with_default(pxr, &prim, "subdivisionScheme", "token", &uniform, Value::Token("none"))?;
-        let color = [Vec3::from(organ.color)];
-        layer.attribute_with_default(pxr, &prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::Vec3fArray(&color))?;
-        let extent = extent_of(&organ.rest_points);
-        layer.attribute_with_default(pxr, &prim, "extent", "float3[]", &AttrOptions::default(), Value::Vec3fArray(&extent))?;
-        if let Some(b) = binding {
-            layer.prepend_api_schemas(pxr, &prim, &["SkelBindingAPI"])?;
-            let constant = |size| AttrOptions { interpolation: Some("constant"), element_size: Some(size), ..Default::default() };
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:jointIndices", "int[]", &constant(1), Value::IntArray(&[b.chest_joint]))?;
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:jointWeights", "float[]", &constant(1), Value::FloatArray(&[1.0]))?;
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:geomBindTransform", "matrix4d", &AttrOptions::default(), Value::Matrix4d(&b.geom_bind_transform))?;
+        let prim = prim_of(&organ);
+        let Organ { name: _, face_vertex_counts, face_vertex_indices, color, rest_points, animated } = organ;
+        let is_animated = animated.is_some();
+        if let Some(animated) = animated {
+            tracks.push(PointsTrack { mesh_path: prim.clone(), point_count: rest_points.len(), evaluate: animated });
         }
-        if let Some(animated) = organ.animated {
-            tracks.push(PointsTrack { mesh_path: prim, point_count: organ.rest_points.len(), evaluate: animated });
-        }
+        statics.push((prim, face_vertex_counts, face_vertex_indices, color, rest_points, is_animated));
     }
-    author_points(pxr, &layer, &tracks, 0..basics.frame_count, 0.0, progress)?;
-    layer.save()?;
-    Ok(())
+    let clipped = plan.chunked();
+    let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
+        layer.over(pxr, parent)?;
+        layer.prim(pxr, &root, Specifier::Def, Some("Xform"))?;
+        let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
+        layer.attribute_with_default(pxr, &root, "purpose", "token", &uniform, Value::Token("guide"))?;
+        if let Some(b) = binding {
+            layer.prepend_api_schemas(pxr, &root, &["SkelBindingAPI"])?;
+            layer.relationship(pxr, &root, "skel:skeleton", &[&b.skeleton])?;
+        }
+        for (prim, counts, indices, color, rest, animated) in &statics {
+            layer.prim(pxr, prim, Specifier::Def, Some("Mesh"))?;
+            layer.attribute_with_default(pxr, prim, "faceVertexCounts", "int[]", &AttrOptions::default(), Value::IntArray(counts))?;
+            layer.attribute_with_default(pxr, prim, "faceVertexIndices", "int[]", &AttrOptions::default(), Value::IntArray(indices))?;
+            // A default in the layer holding clip metadata would beat the clips: animated
+            // organs then take their points from the clips alone.
+            if !(clipped && *animated) {
+                layer.attribute_with_default(pxr, prim, "points", "point3f[]", &AttrOptions::default(), Value::Vec3fArray(rest))?;
+            }
+            layer.attribute_with_default(pxr, prim, "subdivisionScheme", "token", &uniform, Value::Token("none"))?;
+            let color = [Vec3::from(*color)];
+            layer.attribute_with_default(pxr, prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::Vec3fArray(&color))?;
+            // Breathing grows the lungs by a few percent: pad the rest extent by 20%.
+            let [lo, hi] = extent_of(rest);
+            let pad = (hi - lo) * 0.2;
+            layer.attribute_with_default(pxr, prim, "extent", "float3[]", &AttrOptions::default(), Value::Vec3fArray(&[lo - pad, hi + pad]))?;
+            if let Some(b) = binding {
+                layer.prepend_api_schemas(pxr, prim, &["SkelBindingAPI"])?;
+                let constant = |size| AttrOptions { interpolation: Some("constant"), element_size: Some(size), ..Default::default() };
+                layer.attribute_with_default(pxr, prim, "primvars:skel:jointIndices", "int[]", &constant(1), Value::IntArray(&[b.chest_joint]))?;
+                layer.attribute_with_default(pxr, prim, "primvars:skel:jointWeights", "float[]", &constant(1), Value::FloatArray(&[1.0]))?;
+                layer.attribute_with_default(pxr, prim, "primvars:skel:geomBindTransform", "matrix4d", &AttrOptions::default(), Value::Matrix4d(&b.geom_bind_transform))?;
+            }
+        }
+        Ok(())
+    };
+    let prims: Vec<String> = tracks.iter().map(|t| t.mesh_path.clone()).collect();
+    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| author_points(pxr, layer, &tracks, dense_frames(&frames, basics.frame_count), progress);
+    write_heavy_layer(pxr, staged, basics, "anatomy", file, plan, &prims, &mut write_static, &mut write_samples)
 }
 
 pub fn extent_of(points: &[Vec3]) -> [Vec3; 2] {

@@ -7,11 +7,12 @@
 //! heartbeat) whose weights ride in the character's SkelAnimation.
 
 use super::ShotBasics;
+use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
 use fatigue_pxr::{AttrOptions, Pxr, PxrError, Specifier, Value, Variability};
 use glam::Vec3;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
-use std::path::Path;
 
 /// One mesh's points over time.
 pub struct PointsTrack<'a> {
@@ -25,8 +26,9 @@ pub struct PointsTrack<'a> {
 /// busy, few enough that memory stays flat (10k points x 64 frames = 7.7 MB).
 const BATCH: usize = 64;
 
-/// Author `points` time samples for every track over `frames`, into an open layer.
-pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[PointsTrack<'_>], frames: std::ops::Range<usize>, time_offset: f64, progress: &ProgressBar) -> Result<(), PxrError> {
+/// Declare `points` on every track's prim and author its samples for `frames` (an empty
+/// range declares only: a clip manifest).
+pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[PointsTrack<'_>], frames: std::ops::Range<usize>, progress: &ProgressBar) -> Result<(), PxrError> {
     for track in tracks {
         layer.over(pxr, &track.mesh_path)?;
         layer.attribute(pxr, &track.mesh_path, "points", "point3f[]", &AttrOptions::default())?;
@@ -46,7 +48,7 @@ pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[Po
                     .collect()
             });
             for (&f, points) in batch.iter().zip(&computed) {
-                layer.set_time_sample(pxr, attr, f as f64 + time_offset, Value::Vec3fArray(points))?;
+                layer.set_time_sample(pxr, attr, f as f64, Value::Vec3fArray(points))?;
             }
         }
         progress.inc(batch.len() as u64);
@@ -54,14 +56,20 @@ pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[Po
     Ok(())
 }
 
-/// A layer of point tracks. `extra` goes into customLayerData (e.g. the rest volumes the
-/// displacements are relative to).
-pub fn write_points_layer(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, name: &str, tracks: &[PointsTrack<'_>], extra: Option<serde_json::Value>, progress: &ProgressBar) -> Result<(), PxrError> {
-    let layer = fatigue_pxr::Layer::create(pxr, path)?;
-    layer.set_metadata(pxr, &basics.metadata(name, extra))?;
-    author_points(pxr, &layer, tracks, 0..basics.frame_count, 0.0, progress)?;
-    layer.save()?;
-    Ok(())
+/// The chest layer (or any layer of point tracks), straight or in value clips.
+/// `extra` goes into customLayerData (the rest volumes the displacements are relative to).
+#[allow(clippy::too_many_arguments)]
+pub fn write_points_layer(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, name: &str, tracks: &[PointsTrack<'_>], extra: Option<serde_json::Value>, plan: &ClipPlan, progress: &ProgressBar) -> Result<(), PxrError> {
+    let prims: Vec<String> = tracks.iter().map(|t| t.mesh_path.clone()).collect();
+    let mut write_static = |layer: &fatigue_pxr::Layer<'_>| -> Result<(), PxrError> {
+        layer.set_metadata(pxr, &basics.metadata(name, extra.clone()))?;
+        for p in &prims {
+            layer.over(pxr, p)?;
+        }
+        Ok(())
+    };
+    let mut write_samples = |layer: &fatigue_pxr::Layer<'_>, frames: std::ops::Range<usize>| author_points(pxr, layer, tracks, dense_frames(&frames, basics.frame_count), progress);
+    write_heavy_layer(pxr, staged, basics, name, file, plan, &prims, &mut write_static, &mut write_samples)
 }
 
 /// A blend-shape target to add to a mesh: sparse offsets in rest space.

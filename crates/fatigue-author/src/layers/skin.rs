@@ -9,10 +9,11 @@
 //! they are sampled every `skin_step` frames and USD interpolates linearly between.
 
 use super::ShotBasics;
+use crate::clips::{bracketing, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
 use fatigue_physiology::FrameParams;
 use fatigue_pxr::{AttrOptions, Layer, PreviewSurface, Pxr, PxrError, Specifier, Value, Variability};
 use glam::Vec3;
-use std::path::Path;
 
 /// Resting skin tone for displayColor when the base gives none (linear RGB).
 pub const SKIN_TONE: Vec3 = Vec3::new(0.80, 0.60, 0.50);
@@ -38,28 +39,39 @@ pub struct SkinMesh<'a> {
     pub flush_texture: Option<String>,
 }
 
-pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, meshes: &[SkinMesh<'_>], params: &FrameParams, skin_step: usize) -> Result<(), PxrError> {
-    let layer = basics.create_layer(pxr, path, "skin")?;
-    let frames = super::sparse_frames(basics.frame_count, skin_step);
-    let mut materials_done: Vec<String> = Vec::new();
-    for mesh in meshes {
-        author_mesh(pxr, &layer, mesh, params, &frames)?;
-        if let Some(surface) = &mesh.surface {
-            if !materials_done.contains(&surface.shader) {
-                author_material(pxr, &layer, surface)?;
-                materials_done.push(surface.shader.clone());
+#[allow(clippy::too_many_arguments)]
+pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, meshes: &[SkinMesh<'_>], params: &FrameParams, skin_step: usize, plan: &ClipPlan) -> Result<(), PxrError> {
+    let sparse = super::sparse_frames(basics.frame_count, skin_step);
+    let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
+        let mut materials_done: Vec<String> = Vec::new();
+        for mesh in meshes {
+            author_static(pxr, layer, mesh)?;
+            if let Some(surface) = &mesh.surface {
+                if !materials_done.contains(&surface.shader) {
+                    author_material(pxr, layer, surface)?;
+                    materials_done.push(surface.shader.clone());
+                }
             }
         }
-    }
-    layer.save()?;
-    Ok(())
+        Ok(())
+    };
+    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| -> Result<(), PxrError> {
+        let frames = if frames.start == 0 && frames.end == basics.frame_count { sparse.clone() } else { bracketing(&sparse, &frames) };
+        for mesh in meshes {
+            author_samples(pxr, layer, mesh, params, &frames)?;
+        }
+        Ok(())
+    };
+    let prims: Vec<String> = meshes.iter().map(|m| m.path.to_string()).collect();
+    write_heavy_layer(pxr, staged, basics, "skin", file, plan, &prims, &mut write_static, &mut write_samples)
 }
 
 fn vertex(doc: &str) -> AttrOptions<'_> {
     AttrOptions { interpolation: Some("vertex"), doc: Some(doc), ..Default::default() }
 }
 
-fn author_mesh(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params: &FrameParams, frames: &[usize]) -> Result<(), PxrError> {
+/// Masks and the texture path: what never changes.
+fn author_static(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>) -> Result<(), PxrError> {
     let prim = mesh.path;
     layer.over(pxr, prim)?;
     for (name, values) in &mesh.masks {
@@ -69,6 +81,13 @@ fn author_mesh(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params: &F
     if let Some(tex) = &mesh.flush_texture {
         layer.attribute_with_default(pxr, prim, "fatigue:flushMaskTexture", "asset", &AttrOptions { custom: true, variability: Some(Variability::Uniform), doc: Some("UV-space flush mask (the appearance-rig texture of Kider et al. 2011): 1 where the skin flushes."), ..Default::default() }, Value::Asset(tex))?;
     }
+    Ok(())
+}
+
+/// The animated primvars, declared and sampled at `frames` (declared only when empty).
+fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params: &FrameParams, frames: &[usize]) -> Result<(), PxrError> {
+    let prim = mesh.path;
+    layer.over(pxr, prim)?;
     let flush_doc = "Skin flushing 0..1 per vertex: the character's flush times the flush-region mask.";
     let sweat_doc = "Skin wetness 0..1 per vertex: the character's sweat times the sweat-region mask.";
     layer.attribute(pxr, prim, "primvars:fatigue:flush", "float[]", &vertex(flush_doc))?;

@@ -21,7 +21,8 @@ pub enum ModelArg {
 /// droplets, the mocap's SkelAnimation and FatigueAPI, plus shot.usda to open. The base
 /// file is never written.
 #[derive(Args, Debug)]
-#[command(after_help = "Example:\n  fatigue-usd author --capture capture.csv --base character.usda --out shot \\\n      --mocap take.bvh --subject subject.toml --fps 30\n  usdview shot/shot.usda")]
+#[command(after_help = "Example:\n  fatigue-usd author --capture capture.csv --base character.usda --out shot \\\n      --mocap take.bvh --subject subject.toml --fps 30\n  usdview shot/shot.usda\n\n\
+Farm (chunks in parallel, then assemble):\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 0:500\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 500:1000\n  fatigue-usd author ... --out shot --chunk-frames 500 --assemble")]
 pub struct AuthorArgs {
     /// Capture file or folder (project CSV, CSV/TSV, E4 folder, WFDB .hea, EDF/BDF).
     #[arg(long)]
@@ -67,9 +68,30 @@ pub struct AuthorArgs {
     /// Leave out the sweat droplets layer.
     #[arg(long)]
     pub no_droplets: bool,
+    /// Heavy samples (chest, organs, droplets, skin) go into value clips of this many
+    /// frames, each written and released before the next, so memory stays flat; 0 writes
+    /// each into a single layer.
+    #[arg(long, default_value_t = fatigue_author::clips::DEFAULT_CHUNK_FRAMES)]
+    pub chunk_frames: usize,
+    /// Farm mode: write only the clip chunks starting in frames A:B (on chunk boundaries).
+    #[arg(long, value_parser = parse_frames, conflicts_with = "assemble")]
+    pub frames: Option<std::ops::Range<usize>>,
+    /// Farm mode: write the layers and clip metadata over chunks already in --out.
+    #[arg(long)]
+    pub assemble: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+fn parse_frames(text: &str) -> Result<std::ops::Range<usize>, String> {
+    let (a, b) = text.split_once(':').ok_or_else(|| format!("'{text}' is not A:B (frames)"))?;
+    let a: usize = a.trim().parse().map_err(|_| format!("'{a}' is not a frame number"))?;
+    let b: usize = b.trim().parse().map_err(|_| format!("'{b}' is not a frame number"))?;
+    if b <= a {
+        return Err(format!("'{text}': B must be after A"));
+    }
+    Ok(a..b)
 }
 
 pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest, Failure> {
@@ -101,6 +123,12 @@ pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest,
     r.skin_step = args.skin_step.max(1);
     r.anatomy = !args.no_anatomy;
     r.droplets = !args.no_droplets;
+    r.chunk_frames = args.chunk_frames;
+    r.part = match (&args.frames, args.assemble) {
+        (Some(range), _) => fatigue_author::pipeline::RunPart::Chunks(range.clone()),
+        (None, true) => fatigue_author::pipeline::RunPart::Assemble,
+        (None, false) => fatigue_author::pipeline::RunPart::Whole,
+    };
     r.show_progress = verbosity.progress() && !args.json;
     Ok(r)
 }

@@ -7,5 +7,6 @@ pub mod demo;
 pub mod diff;
 pub mod features;
 pub mod inspect;
+pub mod report;
 pub mod synth;
 pub mod validate;

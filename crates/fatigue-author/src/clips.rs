@@ -1,0 +1,153 @@
+//! Heavy time samples in value clips, so memory stays flat however long the take.
+//!
+//! An Sdf layer holds every sample until it is saved, so a 60-minute take of 10,000 points
+//! (13 GB) cannot live in one layer. Heavy layers (chest, anatomy, droplets, skin) write
+//! their samples into chunk layers `clips/<layer>.<k>.usdc` of `chunk_frames` frames each,
+//! each saved and released before the next, and the layer itself carries only static data
+//! plus UsdClipsAPI metadata (with a manifest) pointing at the chunks. Each chunk also holds
+//! the sample just past its end, so stage times between chunks interpolate exactly as a
+//! single layer would. Chunks are independent: `author --frames A:B` writes some of them on
+//! one farm node, `author --assemble` writes the rest of the shot.
+
+use crate::layers::ShotBasics;
+use crate::output::StagedOutput;
+use fatigue_pxr::{Layer, Pxr, PxrError};
+use std::ops::Range;
+
+/// Chosen by measurement (benches/RESULTS.md): large enough that per-layer overhead is
+/// negligible, small enough that a 10,000-point chunk stays near 60 MB in memory.
+pub const DEFAULT_CHUNK_FRAMES: usize = 500;
+
+/// What this run writes of the heavy layers.
+#[derive(Debug, Clone)]
+pub struct ClipPlan {
+    /// 0: no clips (samples go straight into the layer).
+    pub chunk_frames: usize,
+    pub frame_count: usize,
+    /// Write only the chunks starting in this frame range (None: all).
+    pub only_frames: Option<Range<usize>>,
+    /// Write the layers themselves (static data, clip metadata, manifests).
+    pub write_layers: bool,
+}
+
+impl ClipPlan {
+    pub fn monolithic(frame_count: usize) -> Self {
+        ClipPlan { chunk_frames: 0, frame_count, only_frames: None, write_layers: true }
+    }
+
+    pub fn chunked(&self) -> bool {
+        self.chunk_frames > 0 && self.chunk_frames < self.frame_count
+    }
+
+    pub fn chunks(&self) -> Vec<Range<usize>> {
+        if !self.chunked() {
+            return vec![0..self.frame_count];
+        }
+        (0..self.frame_count).step_by(self.chunk_frames).map(|s| s..(s + self.chunk_frames).min(self.frame_count)).collect()
+    }
+
+    fn wants_chunk(&self, chunk: &Range<usize>) -> bool {
+        self.only_frames.as_ref().is_none_or(|only| only.contains(&chunk.start))
+    }
+}
+
+pub fn chunk_name(layer: &str, index: usize) -> String {
+    format!("clips/{layer}.{index:04}.usdc")
+}
+
+pub fn manifest_name(layer: &str) -> String {
+    format!("clips/{layer}.manifest.usda")
+}
+
+/// Write one heavy layer. `write_static` authors what never changes on the layer itself;
+/// `write_samples(layer, frames)` declares the animated attributes (over prims + attribute
+/// specs) and writes the samples needed to evaluate any time in `frames` exactly — with an
+/// empty range it only declares (that is the manifest). `animated_prims` get the clips.
+pub fn write_heavy_layer(
+    pxr: &Pxr<'_>,
+    staged: &mut StagedOutput,
+    basics: &ShotBasics,
+    name: &str,
+    file: &str,
+    plan: &ClipPlan,
+    animated_prims: &[String],
+    write_static: &mut dyn FnMut(&Layer<'_>) -> Result<(), PxrError>,
+    write_samples: &mut dyn FnMut(&Layer<'_>, Range<usize>) -> Result<(), PxrError>,
+) -> Result<(), PxrError> {
+    if !plan.chunked() {
+        if plan.write_layers {
+            let layer = basics.create_layer(pxr, &staged.path(file), name)?;
+            write_static(&layer)?;
+            write_samples(&layer, 0..plan.frame_count)?;
+            layer.save()?;
+        }
+        return Ok(());
+    }
+    let chunks = plan.chunks();
+    for (k, chunk) in chunks.iter().enumerate() {
+        if !plan.wants_chunk(chunk) {
+            continue;
+        }
+        let layer = basics.create_layer(pxr, &staged.path(&chunk_name(name, k)), name)?;
+        write_samples(&layer, chunk.clone())?;
+        layer.save()?;
+    }
+    if plan.write_layers {
+        let manifest = basics.create_layer(pxr, &staged.path(&manifest_name(name)), name)?;
+        write_samples(&manifest, 0..0)?;
+        manifest.save()?;
+        let layer = basics.create_layer(pxr, &staged.path(file), name)?;
+        write_static(&layer)?;
+        // Clips give values only to attributes that exist in composition: declare them
+        // here too (specs without values, which would otherwise beat the clips).
+        write_samples(&layer, 0..0)?;
+        let assets: Vec<String> = (0..chunks.len()).map(|k| format!("./{}", chunk_name(name, k))).collect();
+        let starts: Vec<f64> = chunks.iter().map(|c| c.start as f64).collect();
+        for prim in animated_prims {
+            layer.over(pxr, prim)?;
+            layer.set_value_clips(pxr, prim, &format!("fatigue_{name}"), &assets, &starts, basics.end_time_code(), &format!("./{}", manifest_name(name)))?;
+        }
+        layer.save()?;
+    }
+    Ok(())
+}
+
+/// Dense samples for `frames`, plus the one just past its end (capped at the last frame).
+pub fn dense_frames(frames: &Range<usize>, frame_count: usize) -> Range<usize> {
+    if frames.is_empty() {
+        return 0..0;
+    }
+    frames.start..(frames.end + 1).min(frame_count)
+}
+
+/// Of `sparse` (sorted sample frames), those needed to evaluate any time in `frames`:
+/// the last one at or before its start through the first one at or after its end.
+pub fn bracketing(sparse: &[usize], frames: &Range<usize>) -> Vec<usize> {
+    if frames.is_empty() || sparse.is_empty() {
+        return Vec::new();
+    }
+    let first = sparse.partition_point(|&f| f <= frames.start).saturating_sub(1);
+    let last = sparse.partition_point(|&f| f < frames.end).min(sparse.len() - 1);
+    sparse[first..=last].to_vec()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_cover_the_take_once() {
+        let plan = ClipPlan { chunk_frames: 10, frame_count: 25, only_frames: None, write_layers: true };
+        assert_eq!(plan.chunks(), vec![0..10, 10..20, 20..25]);
+        assert!(!ClipPlan::monolithic(25).chunked());
+    }
+
+    #[test]
+    fn chunks_overlap_by_the_sample_past_their_end() {
+        assert_eq!(dense_frames(&(10..20), 25), 10..21);
+        assert_eq!(dense_frames(&(20..25), 25), 20..25);
+        assert_eq!(bracketing(&[0, 6, 12, 18, 24], &(10..20)), vec![6, 12, 18, 24]);
+        assert_eq!(bracketing(&[0, 6, 12, 18, 24], &(0..6)), vec![0, 6]);
+        assert_eq!(bracketing(&[0, 6, 12], &(0..0)), Vec::<usize>::new());
+    }
+}
