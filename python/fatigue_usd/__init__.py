@@ -8,11 +8,20 @@ Example::
 
     import fatigue_usd
     fatigue_usd.run(["demo", "--out", "shot"])   # same as `fatigue-usd demo --out shot`
+
+    params = fatigue_usd.frame_params("capture.csv", fps=30)   # numpy arrays, one per frame
+    params["lung_volume_l"].max()
+
+    from pxr import Usd
+    stage = Usd.Stage.Open("character.usda")
+    fatigue_usd.author_onto(stage, "capture.csv", "fatigue_layers")  # composes in the session layer
 """
 
 from __future__ import annotations
 
+import json as _json
 import os as _os
+from typing import Any, Optional
 
 from . import _native
 
@@ -49,6 +58,106 @@ def run(argv: list[str]) -> int:
     return _native.main(["fatigue-usd", *argv])
 
 
+def features(capture: str, ekg_channel: Optional[str] = None) -> dict[str, Any]:
+    """Condition a capture and return its features (R peaks, pulses, breaths, glands, ...).
+
+    ``capture`` is a file or folder: project CSV, generic CSV/TSV, an Empatica E4 session,
+    a WFDB record (its .hea) or EDF/BDF.
+
+    >>> f = fatigue_usd.features("mitdb/100.hea", ekg_channel="MLII")  # doctest: +SKIP
+    >>> round(f["ekg"]["hr_bpm_median"])  # doctest: +SKIP
+    75
+    """
+    return _json.loads(_native.features_json(str(capture), ekg_channel))
+
+
+def frame_params(
+    capture: str,
+    fps: float = 24.0,
+    subject: Optional[str] = None,
+    model: str = "data",
+    start_s: float = 0.0,
+    frame_count: Optional[int] = None,
+) -> dict[str, Any]:
+    """Per-frame fatigue parameters of a capture, as numpy float32 arrays.
+
+    Keys: lung_volume_l, tidal_volume_l, heart_volume_ml, heart_rate_bpm, resp_rate_bpm,
+    flush, sweat, active_glands, skin_temp_c, mouth_open, nostril_flare, exertion (one
+    value per frame, frame k at ``start_s + k / fps`` seconds); lung_rest_volume_l and
+    heart_rest_volume_ml (one value); fps, start_s; provenance (parameter -> "measured",
+    "estimated" or "synthetic"); warnings.
+
+    >>> p = fatigue_usd.frame_params("capture.csv", fps=30)  # doctest: +SKIP
+    >>> p["heart_rate_bpm"].shape  # doctest: +SKIP
+    (6300,)
+    """
+    return _native.frame_params(str(capture), fps, None if subject is None else str(subject), model, start_s, frame_count)
+
+
+def author(
+    capture: str,
+    base: str,
+    out: str,
+    *,
+    mocap: Optional[str] = None,
+    subject: Optional[str] = None,
+    fps: Optional[float] = None,
+    chest: str = "points",
+    model: str = "data",
+    chunk_frames: Optional[int] = None,
+    anatomy: bool = True,
+    droplets: bool = True,
+) -> dict[str, Any]:
+    """Author the fatigue layer set over ``base`` into the folder ``out``; returns the summary.
+
+    Same as ``fatigue-usd author``: ``out/fatigue.usda`` sublayers one layer per effect and
+    ``out/shot.usda`` composes it over the base, which is never written.
+
+    >>> s = fatigue_usd.author("capture.csv", "character.usda", "shot", fps=30)  # doctest: +SKIP
+    >>> s["frames"]  # doctest: +SKIP
+    6300
+    """
+    return _json.loads(
+        _native.author(
+            str(capture), str(base), str(out),
+            None if mocap is None else str(mocap), None if subject is None else str(subject),
+            fps, chest, model, chunk_frames, anatomy, droplets,
+        )
+    )
+
+
+def author_onto(target: Any, capture: str, out: str, layer: Any = None, **options: Any) -> dict[str, Any]:
+    """Author the layers for a stage (or layer) you already hold, and compose them into it.
+
+    ``target`` is a ``Usd.Stage`` or an ``Sdf.Layer`` from whatever pxr this Python has
+    (usd-core, or a DCC's own). Its root layer, saved on disk, is the base asset; the layer
+    files go into ``out``, and ``out/fatigue.usda`` is inserted as the strongest sublayer of
+    ``layer`` — by default the stage's session layer (nothing of yours is modified or
+    saved), or the given Sdf.Layer itself. Other keyword options are those of ``author``.
+
+    >>> from pxr import Usd  # doctest: +SKIP
+    >>> stage = Usd.Stage.Open("character.usda")  # doctest: +SKIP
+    >>> fatigue_usd.author_onto(stage, "capture.csv", "fatigue_layers")  # doctest: +SKIP
+    """
+    from pxr import Sdf, Usd
+
+    if isinstance(target, Usd.Stage):
+        root = target.GetRootLayer()
+        into = layer if layer is not None else target.GetSessionLayer()
+    elif isinstance(target, Sdf.Layer):
+        root = target
+        into = layer if layer is not None else target
+    else:
+        raise TypeError(f"target must be a Usd.Stage or an Sdf.Layer, not {type(target).__name__}")
+    base = root.realPath
+    if not base:
+        raise ValueError("the target's root layer is not saved on disk (anonymous); save it first so it can be the base asset")
+    summary = author(capture, base, out, **options)
+    fatigue = _os.path.abspath(_os.path.join(out, "fatigue.usda"))
+    into.subLayerPaths.insert(0, fatigue)
+    return summary
+
+
 register_schema()
 
-__all__ = ["run", "register_schema", "SCHEMA_DIR", "__version__"]
+__all__ = ["run", "features", "frame_params", "author", "author_onto", "register_schema", "SCHEMA_DIR", "__version__"]

@@ -2,15 +2,22 @@
 //!
 //! Built by maturin into the `fatigue-usd` wheel. It links no libpython: it runs inside
 //! whatever Python imports it (usd-core's, or a DCC's), and reaches pxr through that
-//! interpreter. usd-core is a GIL build, hence `gil_used = true`.
+//! interpreter. usd-core is a GIL build, hence `gil_used = true`. The Python package
+//! (`python/fatigue_usd/__init__.py`) wraps these functions with docstrings and types.
 
+use fatigue_author::pipeline::{self, AuthorRequest, CaptureInput, ChestMode, MotionSource};
+use fatigue_physiology::{Model, ParamOptions, Profile};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+use std::path::PathBuf;
 
 /// Run the `fatigue-usd` command line with `argv` (including the program name); returns
 /// the exit code (0 ok, 1 a check failed, 2 usage or input error).
 #[pyfunction]
-fn main(argv: Vec<String>) -> i32 {
-    fatigue_cli::run(argv)
+fn main(py: Python<'_>, argv: Vec<String>) -> i32 {
+    // The CLI installs its own SIGINT/SIGTERM cleanup; pxr work re-attaches as needed.
+    py.detach(|| fatigue_cli::run(argv))
 }
 
 /// The tool's version.
@@ -19,9 +26,119 @@ fn version() -> &'static str {
     env!("CARGO_PKG_VERSION")
 }
 
+fn input_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Conditioned features of a capture, as a JSON string.
+#[pyfunction]
+#[pyo3(signature = (capture, ekg_channel=None))]
+fn features_json(py: Python<'_>, capture: PathBuf, ekg_channel: Option<String>) -> PyResult<String> {
+    let read = fatigue_signals::ReadOptions { ekg_channel: ekg_channel.clone(), ..Default::default() };
+    let (_, features) = py.detach(|| pipeline::load_features(&CaptureInput::File(capture), &read)).map_err(input_error)?;
+    serde_json::to_string(&features).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+fn numpy_f32<'py>(py: Python<'py>, np: &Bound<'py, PyModule>, values: &[f32]) -> PyResult<Bound<'py, PyAny>> {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    // frombuffer views the bytes; copy() gives the caller a writable array it owns.
+    np.getattr("frombuffer")?.call1((PyBytes::new(py, &bytes), "<f4"))?.call_method0("copy")
+}
+
+/// Per-frame fatigue parameters: a dict of name -> numpy float32 array (one per frame),
+/// plus "provenance" (name -> "measured"/"estimated"/"synthetic") and "warnings".
+#[pyfunction]
+#[pyo3(signature = (capture, fps=24.0, subject=None, model="data", start_s=0.0, frame_count=None))]
+fn frame_params<'py>(py: Python<'py>, capture: PathBuf, fps: f64, subject: Option<PathBuf>, model: &str, start_s: f64, frame_count: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
+    let model = parse_model(model)?;
+    let profile = match &subject {
+        Some(p) => Profile::from_toml_file(p).map_err(input_error)?,
+        None => Profile::default_for(fatigue_physiology::Sex::Male),
+    };
+    let params = py
+        .detach(|| -> Result<_, String> {
+            let (_, features) = pipeline::load_features(&CaptureInput::File(capture), &Default::default()).map_err(|e| e.to_string())?;
+            let count = frame_count.unwrap_or_else(|| ((features.duration_s - start_s).max(0.0) * fps).floor() as usize);
+            fatigue_physiology::compute(&features, &profile, &ParamOptions { fps, start_s, frame_count: count, model }).map_err(|e| e.to_string())
+        })
+        .map_err(input_error)?;
+    let np = PyModule::import(py, "numpy")?;
+    let out = PyDict::new(py);
+    let series: [(&str, &[f32]); 14] = [
+        ("lung_volume_l", &params.lung_volume_l),
+        ("tidal_volume_l", &params.tidal_volume_l),
+        ("heart_volume_ml", &params.heart_volume_ml),
+        ("heart_rate_bpm", &params.heart_rate_bpm),
+        ("resp_rate_bpm", &params.resp_rate_bpm),
+        ("flush", &params.flush),
+        ("sweat", &params.sweat),
+        ("active_glands", &params.active_glands),
+        ("skin_temp_c", &params.skin_temp_c),
+        ("mouth_open", &params.mouth_open),
+        ("nostril_flare", &params.nostril_flare),
+        ("exertion", &params.exertion),
+        ("lung_rest_volume_l", std::slice::from_ref(&params.lung_rest_volume_l)),
+        ("heart_rest_volume_ml", std::slice::from_ref(&params.heart_rest_volume_ml)),
+    ];
+    for (name, values) in series {
+        out.set_item(name, numpy_f32(py, &np, values)?)?;
+    }
+    out.set_item("fps", params.fps)?;
+    out.set_item("start_s", params.start_s)?;
+    let provenance = PyDict::new(py);
+    for (name, p) in &params.provenance {
+        provenance.set_item(name, format!("{p:?}").to_lowercase())?;
+    }
+    out.set_item("provenance", provenance)?;
+    out.set_item("warnings", params.warnings.clone())?;
+    Ok(out)
+}
+
+fn parse_model(model: &str) -> PyResult<Model> {
+    match model {
+        "data" => Ok(Model::Data),
+        "sine" => Ok(Model::Sine),
+        other => Err(PyValueError::new_err(format!("model must be 'data' or 'sine', not {other:?}"))),
+    }
+}
+
+/// Author the layer set into `out`; returns the run summary as a JSON string.
+#[pyfunction]
+#[pyo3(signature = (capture, base, out, mocap=None, subject=None, fps=None, chest="points", model="data", chunk_frames=None, anatomy=true, droplets=true))]
+#[allow(clippy::too_many_arguments)]
+fn author(py: Python<'_>, capture: PathBuf, base: PathBuf, out: PathBuf, mocap: Option<PathBuf>, subject: Option<PathBuf>, fps: Option<f64>, chest: &str, model: &str, chunk_frames: Option<usize>, anatomy: bool, droplets: bool) -> PyResult<String> {
+    let mut request = AuthorRequest::new(CaptureInput::File(capture), base, out);
+    if let Some(s) = &subject {
+        request.profile = Profile::from_toml_file(s).map_err(input_error)?;
+        request.profile_source = Some(s.clone());
+    }
+    if let Some(m) = mocap {
+        request.motion = MotionSource::Bvh { path: m, joint_map: None, scale: None };
+    }
+    request.fps = fps;
+    request.chest = match chest {
+        "points" => ChestMode::Points,
+        "blendshapes" => ChestMode::BlendShapes,
+        other => return Err(PyValueError::new_err(format!("chest must be 'points' or 'blendshapes', not {other:?}"))),
+    };
+    request.model = parse_model(model)?;
+    if let Some(c) = chunk_frames {
+        request.chunk_frames = c;
+    }
+    request.anatomy = anatomy;
+    request.droplets = droplets;
+    // Released here, the GIL is taken back only around pxr calls (the pipeline attaches
+    // for them), so a DCC's other Python threads keep running during the Rust work.
+    let summary = py.detach(|| pipeline::author(&request)).map_err(input_error)?;
+    serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 #[pymodule(gil_used = true)]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(main, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_function(wrap_pyfunction!(features_json, m)?)?;
+    m.add_function(wrap_pyfunction!(frame_params, m)?)?;
+    m.add_function(wrap_pyfunction!(author, m)?)?;
     Ok(())
 }
