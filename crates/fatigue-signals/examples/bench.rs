@@ -4,6 +4,9 @@
 //! example builds a synthetic capture (EKG with baseline wander and hum, BVP, GSR with responses,
 //! a respiration belt speeding up, skin temperature falling). Prints `process_ms: X` (the median
 //! of 7 runs) for scripts to parse.
+//!
+//! `... --example bench --write PATH` writes the synthetic capture as a project-format CSV and
+//! exits, so a peer (benches/signals_peer.py) can time NeuroKit2 on the very same arrays.
 
 use fatigue_signals::{process, read_capture, Capture, Channel, ProcessOptions, ReadOptions, Role};
 use std::f64::consts::PI;
@@ -91,7 +94,18 @@ fn synthetic() -> Capture {
 }
 
 fn main() {
-    let capture = match std::env::args().nth(1) {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [flag, path] = args.as_slice() {
+        if flag == "--write" {
+            if let Err(e) = fatigue_signals::csv_format::write_capture(&synthetic(), path.as_ref())
+            {
+                eprintln!("{e}");
+                std::process::exit(2);
+            }
+            return;
+        }
+    }
+    let capture = match args.first() {
         Some(path) => read_capture(path.as_ref(), &ReadOptions::default()).unwrap_or_else(|e| {
             eprintln!("{e}");
             std::process::exit(2)

@@ -4,9 +4,12 @@
 //! "Systolic peak detection in acceleration photoplethysmograms"): on the squared positive part of
 //! the band-passed pulse, blocks where a 111 ms average exceeds a 667 ms average hold one peak.
 //! The onset (foot) of each pulse is the minimum between the previous peak and this one.
+//! Under wrist motion the peaks are then corrected against the heart rate tracked through the
+//! spectrogram ([`crate::spectral_rate`]): extra peaks dropped, missed ones searched for.
 
 use crate::features::BvpFeatures;
 use crate::filters::{self, bandpass, moving_average, sosfiltfilt};
+use crate::spectral_rate::{self, Motion};
 
 /// Zero-phase 0.5-8 Hz band-pass (Butterworth, order 2 each side): keeps the pulse and its
 /// dicrotic notch, drops drift and sensor noise.
@@ -88,10 +91,73 @@ pub fn rate(peaks: &[usize], rate_hz: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Pulses picked beat by beat along a heart-rate track (bpm for each second from the first
+/// sample): from each pulse, the next is the detected peak nearest one expected period later,
+/// within 0.7-1.3 periods; when the detector found none there (a pulse lost in motion), the
+/// highest point of that stretch. Detections off the beat (notches, motion spikes) are dropped.
+/// Stops after the last detection, so nothing is invented past the end of the usable signal.
+pub fn follow_track(
+    cleaned: &[f64],
+    peaks: &[usize],
+    rate_hz: f64,
+    track_bpm: &[f64],
+) -> Vec<usize> {
+    let (Some(&first), false) = (peaks.first(), track_bpm.is_empty()) else {
+        return peaks.to_vec();
+    };
+    let period = |index: usize| -> f64 {
+        let second = ((index as f64 / rate_hz) as usize).min(track_bpm.len() - 1);
+        60.0 / track_bpm[second] * rate_hz
+    };
+    let mut out = vec![first];
+    let mut next_detection = 1;
+    loop {
+        let last = out[out.len() - 1];
+        let t = period(last);
+        let lo = last + (0.7 * t).round() as usize;
+        let hi = (last + (1.3 * t).round() as usize).min(cleaned.len());
+        while next_detection < peaks.len() && peaks[next_detection] < lo {
+            next_detection += 1;
+        }
+        if next_detection >= peaks.len() || lo >= hi {
+            break;
+        }
+        let expected = last as f64 + t;
+        let on_beat = peaks[next_detection..]
+            .iter()
+            .take_while(|&&p| p < hi)
+            .min_by(|&&a, &&b| {
+                (a as f64 - expected)
+                    .abs()
+                    .total_cmp(&(b as f64 - expected).abs())
+            });
+        let pulse = match on_beat {
+            Some(&p) => p,
+            None => (lo..hi)
+                .max_by(|&a, &b| cleaned[a].total_cmp(&cleaned[b]))
+                .unwrap_or(lo),
+        };
+        out.push(pulse);
+    }
+    out
+}
+
 /// All BVP features for a repaired channel.
 pub fn process(samples: &[f64], rate_hz: f64, start_s: f64) -> BvpFeatures {
+    process_with_motion(samples, rate_hz, start_s, &[])
+}
+
+/// [`process`] with accelerometer axes (offsets relative to this channel's start) whose motion
+/// lines the heart-rate tracker discounts.
+pub fn process_with_motion(
+    samples: &[f64],
+    rate_hz: f64,
+    start_s: f64,
+    motion: &[Motion],
+) -> BvpFeatures {
     let cleaned = clean(samples, rate_hz);
-    let peak_idx = peaks(&cleaned, rate_hz);
+    let track_bpm = spectral_rate::track(&cleaned, rate_hz, motion);
+    let peak_idx = follow_track(&cleaned, &peaks(&cleaned, rate_hz), rate_hz, &track_bpm);
     let onset_idx = onsets(&cleaned, &peak_idx, rate_hz);
     let rate_bpm = rate(&peak_idx, rate_hz);
     let to_s = |i: &usize| start_s + *i as f64 / rate_hz;
@@ -148,5 +214,39 @@ mod tests {
             .iter()
             .zip(&f.pulse_peaks_s)
             .all(|(o, p)| o <= p));
+    }
+
+    #[test]
+    fn track_restores_a_missed_pulse_and_drops_an_extra() {
+        let rate = 64.0;
+        // Pulses every 0.75 s (80 bpm); the detector missed the one at 3.0 s and saw a notch
+        // at 4.05 s as a pulse.
+        let cleaned: Vec<f64> = (0..(8.0 * rate) as usize)
+            .map(|i| (2.0 * std::f64::consts::PI * (i as f64 / rate) / 0.75).cos())
+            .collect();
+        let at = |s: f64| (s * rate) as usize;
+        let detected = [
+            at(0.75),
+            at(1.5),
+            at(2.25),
+            at(3.75),
+            at(4.05),
+            at(4.5),
+            at(5.25),
+        ];
+        let fixed = follow_track(&cleaned, &detected, rate, &[80.0; 8]);
+        assert_eq!(
+            fixed,
+            [
+                at(0.75),
+                at(1.5),
+                at(2.25),
+                at(3.0),
+                at(3.75),
+                at(4.5),
+                at(5.25)
+            ]
+        );
+        assert_eq!(follow_track(&cleaned, &detected, rate, &[]), detected);
     }
 }

@@ -22,6 +22,7 @@ pub mod quality;
 pub mod readers;
 pub mod resp;
 pub mod score;
+pub mod spectral_rate;
 pub mod temp;
 
 pub use capture::{Capture, Channel, Event, EventKind, Role};

@@ -5,7 +5,7 @@ use crate::error::SignalError;
 use crate::features::{EkgFeatures, Features};
 use crate::options::ProcessOptions;
 use crate::quality::{self, Unusable};
-use crate::{bvp, ekg, events, filters, gsr, resp, temp};
+use crate::{bvp, ekg, events, filters, gsr, resp, spectral_rate, temp};
 
 /// What one channel's conditioning gives: features or why there are none, and warnings.
 struct Outcome<T> {
@@ -40,6 +40,23 @@ fn run<T>(
 
 fn unusable_warning(channel: &Channel, why: &Unusable) -> String {
     format!("channel '{}': {why}; skipped", channel.name)
+}
+
+/// Accelerometer axes (Other channels named `acc...`, as the E4 reader keeps ACC.csv) as motion
+/// references for the pulse channel, their start relative to its start. Axes with gaps are left
+/// out: the tracker needs them whole.
+fn motion_for<'a>(capture: &'a Capture, pulse: &Channel) -> Vec<spectral_rate::Motion<'a>> {
+    capture
+        .channels
+        .iter()
+        .filter(|c| c.role == Role::Other && c.name.to_ascii_lowercase().starts_with("acc"))
+        .filter(|c| c.samples.iter().all(|v| v.is_finite()))
+        .map(|c| spectral_rate::Motion {
+            samples: &c.samples,
+            rate_hz: c.rate_hz,
+            offset_s: c.start_s - pulse.start_s,
+        })
+        .collect()
 }
 
 /// Every feature for every conditioned channel. Fails only when no channel is usable.
@@ -91,7 +108,7 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
                 || run(ekg_channel, 2.0, |c, x| ekg_features(c, x, options)),
                 || {
                     run(capture.channel(Role::Bvp), 3.0, |c, x| {
-                        bvp::process(x, c.rate_hz, c.start_s)
+                        bvp::process_with_motion(x, c.rate_hz, c.start_s, &motion_for(capture, c))
                     })
                 },
             )

@@ -108,11 +108,13 @@ fn e4_aerobic_bvp_heart_rate_within_5_bpm_of_device() {
 
 #[test]
 fn e4_anaerobic_bvp_heart_rate_regression_guard() {
-    // Known gap: sprint motion artifacts; measured 7.4 bpm, the 5 bpm bar is not met yet.
+    // Known gap: the 5 bpm bar is not met. Measured 6.62 bpm with the spectral heart-rate
+    // track (7.42 without it); the device's HR.csv lags our beat rate by about 20 s in both
+    // sessions, which we do not fit away. This guards the improvement.
     let Some(mae) = e4_error("ANAEROBIC/S01") else {
         return;
     };
-    assert!(mae <= 8.0, "median absolute error {mae:.2} bpm");
+    assert!(mae <= 7.0, "median absolute error {mae:.2} bpm");
 }
 
 #[test]

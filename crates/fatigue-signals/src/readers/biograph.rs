@@ -101,7 +101,7 @@ pub fn read_files(files: &[PathBuf], options: &ReadOptions) -> Result<Capture, S
             path: file.clone(),
             source,
         })?;
-        match parse_export(&String::from_utf8_lossy(&text), file, options)? {
+        match parse_export(&decode(&text), file, options)? {
             Export::Channel(channel) => channels.push(channel),
             Export::Intervals(mut found) => events.append(&mut found),
         }
@@ -118,6 +118,15 @@ pub fn read_files(files: &[PathBuf], options: &ReadOptions) -> Result<Capture, S
         channels,
         events,
     })
+}
+
+/// The file's text: UTF-8, or else Windows-1252/Latin-1, which BioGraph writes on Windows
+/// (its "µV" is the single byte 0xB5 there). Latin-1 maps each byte to the same code point.
+fn decode(bytes: &[u8]) -> String {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => text.to_string(),
+        Err(_) => bytes.iter().map(|&b| b as char).collect(),
+    }
 }
 
 /// What one export file holds.
@@ -686,6 +695,26 @@ mod tests {
         let cap = crate::read_capture(&file, &options).unwrap();
         assert_eq!(cap.channels[0].role, Role::Resp);
         assert_eq!(cap.channels[0].samples, [1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn latin1_micro_sign_and_crlf_lines() {
+        let dir = folder("latin1");
+        let file = dir.join("ekg.txt");
+        let mut bytes = b"Export Channel Data 4 samples/sec\r\nChannel: EKG\r\nUnits: ".to_vec();
+        bytes.push(0xB5); // "µ" in Windows-1252
+        bytes.extend_from_slice(b"V\r\n0.00,10\r\n0.25,20\r\n");
+        std::fs::write(&file, bytes).unwrap();
+        let cap = crate::read_capture(&file, &ReadOptions::default()).unwrap();
+        assert_eq!(cap.channels[0].samples, [10.0, 20.0]);
+        assert_eq!(cap.channels[0].unit, "uV");
+        std::fs::write(
+            &file,
+            b"Export Channel Data 4 samples/sec\nUnits: mV\n0.00,1\n0.25,2\n",
+        )
+        .unwrap();
+        let cap = crate::read_capture(&file, &ReadOptions::default()).unwrap();
+        assert_eq!(cap.channels[0].samples, [1000.0, 2000.0]);
     }
 
     #[test]

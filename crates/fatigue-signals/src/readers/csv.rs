@@ -100,7 +100,8 @@ struct Meta {
     exercise_end_s: Option<f64>,
 }
 
-pub(crate) fn parse(
+/// Parse CSV/TSV capture bytes; `path` names the source in errors. Public for the fuzz targets.
+pub fn parse(
     bytes: &[u8],
     path: &Path,
     options: &ReadOptions,

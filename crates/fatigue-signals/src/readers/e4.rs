@@ -177,10 +177,19 @@ fn parse_time(text: &str) -> Option<f64> {
         .split(':')
         .map(|p| p.parse().ok())
         .collect::<Option<_>>()?;
-    if d.len() != 3 || t.len() != 3 || !(1..=12).contains(&d[1]) || !(1..=31).contains(&d[2]) {
+    // YYYY is four digits; a longer year also overflows the day arithmetic below.
+    if d.len() != 3
+        || t.len() != 3
+        || !(0..=9999).contains(&d[0])
+        || !(1..=12).contains(&d[1])
+        || !(1..=31).contains(&d[2])
+    {
         return None;
     }
-    Some(days_from_civil(d[0], d[1], d[2]) as f64 * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2])
+    let seconds =
+        days_from_civil(d[0], d[1], d[2]) as f64 * 86400.0 + t[0] * 3600.0 + t[1] * 60.0 + t[2];
+    // "17:43:1e308" parses field by field but is no time.
+    seconds.is_finite().then_some(seconds)
 }
 
 /// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).

@@ -25,7 +25,8 @@ pub fn read(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> 
     parse(&bytes, path, options)
 }
 
-fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
+/// Parse EDF/EDF+/BDF bytes; `path` names the source in errors. Public for the fuzz targets.
+pub fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
     let bad = |offset: usize, message: String| SignalError::Binary {
         path: path.to_path_buf(),
         offset: offset as u64,
@@ -61,12 +62,14 @@ fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, Si
     let records = number(236, 8, "number of data records")?;
     let record_s = number(244, 8, "data record duration")?;
     let ns = number(252, 4, "number of signals")? as usize;
-    if ns == 0 || header_bytes != 256 * (ns + 1) {
+    // Numbers like "9e99" fit the 4-byte field: the expected size must not overflow.
+    let expected_header = ns.checked_add(1).and_then(|n| n.checked_mul(256));
+    if ns == 0 || expected_header != Some(header_bytes) {
         return Err(bad(
             184,
             format!(
                 "header size {header_bytes} does not match {ns} signals (expected {})",
-                256 * (ns + 1)
+                expected_header.map_or("more than fits in memory".into(), |n| n.to_string())
             ),
         ));
     }
@@ -108,7 +111,17 @@ fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, Si
         });
     }
     let width = if bdf { 3 } else { 2 };
-    let record_len: usize = signals.iter().map(|s| s.samples_per_record * width).sum();
+    let record_len = signals
+        .iter()
+        .try_fold(0usize, |sum, s| {
+            s.samples_per_record.checked_mul(width)?.checked_add(sum)
+        })
+        .ok_or_else(|| {
+            bad(
+                field(216, 8, 0),
+                "samples per record add up to more than fits in memory".into(),
+            )
+        })?;
     if record_len == 0 {
         return Err(bad(256, "signals hold no samples per record".into()));
     }

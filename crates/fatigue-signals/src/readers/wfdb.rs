@@ -84,7 +84,9 @@ pub fn read(header_path: &Path, options: &ReadOptions) -> Result<Capture, Signal
             })?),
             None => None,
         };
-    let mut specs = Vec::with_capacity(nsig);
+    // The count is only a claim until that many signal lines are read: reserve no more than
+    // the header has lines.
+    let mut specs = Vec::with_capacity(nsig.min(text.lines().count()));
     for _ in 0..nsig {
         let (line, l) = lines.next().ok_or_else(|| {
             parse_err(
@@ -376,7 +378,8 @@ pub fn read_annotations(path: &Path) -> Result<Vec<Annotation>, SignalError> {
     parse_annotations(&bytes, path)
 }
 
-fn parse_annotations(bytes: &[u8], path: &Path) -> Result<Vec<Annotation>, SignalError> {
+/// Parse MIT-format annotation bytes; `path` names the source in errors.
+pub fn parse_annotations(bytes: &[u8], path: &Path) -> Result<Vec<Annotation>, SignalError> {
     let corrupt = |offset: usize, message: String| SignalError::Binary {
         path: path.to_path_buf(),
         offset: offset as u64,

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""Peer benchmark for crates/fatigue-signals against NeuroKit2 and wfdb (issue 3).
+
+Speed: the same 120 s x 2048 Hz x 5-channel capture (written by our `bench` example as a
+project-format CSV) goes through NeuroKit2's ecg_process + rsp_process + eda_process +
+ppg_process and through our `process` (time parsed from the example's `process_ms:` line).
+
+Accuracy: R peaks on MIT-BIH 100 and 105 (lead MLII) against the reference beat annotations,
+150 ms tolerance, one-to-one matching (nearest unused detection first), beat codes only, for
+NeuroKit2's ecg_peaks (default method), wfdb's XQRS, and ours (parsed from `mitdb_score`).
+
+Run through benches/signals.sh, which makes the venv and builds the examples:
+    python benches/signals_peer.py --target-dir DIR
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))
+# Beat annotation codes (not rhythm, noise or signal-quality marks), as in EC57.
+BEAT_CODES = set("NLRBAaJSVrFejnE/fQ?")
+TOLERANCE_S = 0.15
+
+
+def run(cmd):
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode not in (0, 1):
+        sys.exit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
+    return done.stdout
+
+
+def match_beats(reference, detected, tolerance):
+    """One-to-one matching: each reference beat takes the nearest unused detection in range."""
+    used = [False] * len(detected)
+    tp = fn = 0
+    j = 0
+    for r in reference:
+        while j < len(detected) and detected[j] < r - tolerance:
+            j += 1
+        best = None
+        k = j
+        while k < len(detected) and detected[k] <= r + tolerance:
+            if not used[k] and (best is None or abs(detected[k] - r) < abs(detected[best] - r)):
+                best = k
+            k += 1
+        if best is None:
+            fn += 1
+        else:
+            used[best] = True
+            tp += 1
+    fp = used.count(False)
+    return tp / max(1, tp + fn), tp / max(1, tp + fp), tp, fn, fp
+
+
+def speed(example_bin, csv_path):
+    import numpy as np
+    import pandas as pd
+    import neurokit2 as nk
+
+    subprocess.run([example_bin, "--write", csv_path], check=True, capture_output=True)
+    frame = pd.read_csv(csv_path, comment="#")
+    rate = 2048
+    columns = {c.split("_")[0]: frame[c].to_numpy(dtype=float) for c in frame.columns[1:]}
+    print(f"capture: {len(frame)} samples x {len(columns)} channels at {rate} Hz ({csv_path})")
+
+    def neurokit_once():
+        nk.ecg_process(columns["ekg"], sampling_rate=rate)
+        nk.rsp_process(columns["resp"], sampling_rate=rate)
+        nk.eda_process(columns["gsr"], sampling_rate=rate)
+        nk.ppg_process(columns["bvp"], sampling_rate=rate)
+
+    neurokit_once()  # warm-up (imports, numba/scipy caches)
+    runs = []
+    for _ in range(3):
+        started = time.perf_counter()
+        neurokit_once()
+        runs.append((time.perf_counter() - started) * 1000.0)
+    nk_ms = float(np.median(runs))
+
+    out = run([example_bin, csv_path])
+    found = re.search(r"process_ms:\s*([0-9.]+)", out)
+    if not found:
+        sys.exit(f"no process_ms in the bench output:\n{out}")
+    ours_ms = float(found.group(1))
+    print(f"NeuroKit2 ecg+rsp+eda+ppg_process: {nk_ms:9.1f} ms (median of 3)")
+    print(f"fatigue-signals process:           {ours_ms:9.1f} ms (median of 7)")
+    ratio = nk_ms / ours_ms if ours_ms > 0 else float("inf")
+    print(f"ratio: {ratio:.1f}x  {'PASS' if ratio >= 30 else 'FAIL'} (goal >= 30x)")
+
+
+def accuracy(mitdb_bin):
+    import numpy as np
+    import wfdb
+    import wfdb.processing
+    import neurokit2 as nk
+
+    mitdb = os.path.join(DATA, "ecg", "mitdb")
+    ours = {}
+    for line in run([mitdb_bin, mitdb]).splitlines():
+        m = re.match(r"record (\d+):.*TP (\d+) FN (\d+) FP (\d+)\s+Se ([0-9.]+)%\s+\+P ([0-9.]+)%", line)
+        if m:
+            ours[m.group(1)] = (float(m.group(5)), float(m.group(6)), int(m.group(2)), int(m.group(3)), int(m.group(4)))
+    print(f"\nR peaks, MIT-BIH lead MLII, {int(TOLERANCE_S * 1000)} ms tolerance, one-to-one, beat codes only")
+    print(f"{'record':>6} {'detector':<22} {'Se %':>7} {'+P %':>7} {'TP':>6} {'FN':>4} {'FP':>4}")
+    for record in ["100", "105"]:
+        path = os.path.join(mitdb, record)
+        signals, fields = wfdb.rdsamp(path)
+        fs = fields["fs"]
+        lead = signals[:, fields["sig_name"].index("MLII")]
+        ann = wfdb.rdann(path, "atr")
+        reference = [s / fs for s, code in zip(ann.sample, ann.symbol) if code in BEAT_CODES]
+
+        _, info = nk.ecg_peaks(lead, sampling_rate=fs)
+        nk_peaks = np.asarray(info["ECG_R_Peaks"], dtype=float) / fs
+        xqrs = wfdb.processing.XQRS(sig=lead, fs=fs)
+        xqrs.detect(verbose=False)
+        xqrs_peaks = np.asarray(xqrs.qrs_inds, dtype=float) / fs
+
+        rows = [
+            ("NeuroKit2 ecg_peaks", match_beats(reference, sorted(nk_peaks), TOLERANCE_S)),
+            ("wfdb XQRS", match_beats(reference, sorted(xqrs_peaks), TOLERANCE_S)),
+        ]
+        for name, (se, pp, tp, fn, fp) in rows:
+            print(f"{record:>6} {name:<22} {100 * se:7.2f} {100 * pp:7.2f} {tp:6d} {fn:4d} {fp:4d}")
+        if record in ours:
+            se, pp, tp, fn, fp = ours[record]
+            print(f"{record:>6} {'fatigue-signals':<22} {se:7.2f} {pp:7.2f} {tp:6d} {fn:4d} {fp:4d}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--target-dir", default=os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")))
+    args = parser.parse_args()
+    examples = os.path.join(args.target_dir, "release", "examples")
+    bench_bin = os.path.join(examples, "bench")
+    mitdb_bin = os.path.join(examples, "mitdb_score")
+    for binary in (bench_bin, mitdb_bin):
+        if not os.path.isfile(binary):
+            sys.exit(f"{binary} not built: cargo build --release -p fatigue-signals --examples")
+    with tempfile.TemporaryDirectory() as scratch:
+        speed(bench_bin, os.path.join(scratch, "bench_capture.csv"))
+    if os.path.isdir(os.path.join(DATA, "ecg", "mitdb")):
+        accuracy(mitdb_bin)
+    else:
+        print(f"\nSKIP accuracy: {os.path.join(DATA, 'ecg', 'mitdb')} not found (../shared/data absent)")
+
+
+if __name__ == "__main__":
+    main()
