@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import ROOT, fatigue_usd, sha256
@@ -162,3 +163,39 @@ def test_killing_author_mid_run_leaves_nothing_in_out(tmp_path, sig):
     layers = [p.name for p in out.rglob("*") if p.is_file() and p.parent == out] if out.exists() else []
     assert layers == [], layers
     assert not [p for p in tmp_path.rglob("*") if ".partial-" in p.name or ".tmp-" in p.name]
+
+
+def test_sensor_dropouts_are_interpolated_flagged_and_never_nan_in_a_layer(tmp_path, synth_capture, base):
+    """A stretch of NaN in a good capture: a warning naming channel and span, no NaN authored."""
+    import math
+
+    from pxr import Usd
+
+    lines = synth_capture.read_text().splitlines()
+    header_at = next(i for i, l in enumerate(lines) if not l.startswith("#"))
+    columns = lines[header_at].split(",")
+    gsr = columns.index(next(c for c in columns if c.lower().startswith("gsr")))
+    for i in range(header_at + 1 + 20000, header_at + 1 + 26000):  # about 3 s of leads-off
+        cells = lines[i].split(",")
+        cells[gsr] = "nan"
+        lines[i] = ",".join(cells)
+    capture = tmp_path / "dropout.csv"
+    capture.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "out"
+    r = fatigue_usd("author", "--capture", str(capture), "--base", str(base), "--out", str(out), "--fps", "4", "--json", "--no-anatomy")
+    import json
+
+    warnings = json.loads(r.stdout)["warnings"]
+    assert any("gsr" in w.lower() and "interpolat" in w.lower() for w in warnings), warnings
+    stage = Usd.Stage.Open(str(out / "shot.usda"))
+    for prim in stage.Traverse():
+        for attr in prim.GetAuthoredAttributes():
+            for t in attr.GetTimeSamples()[::5] or [Usd.TimeCode.Default()]:
+                value = attr.Get(t)
+                if value is None or isinstance(value, str):
+                    continue
+                try:
+                    values = np.asarray(value, dtype=np.float64).ravel()
+                except (TypeError, ValueError):
+                    continue
+                assert not np.isnan(values).any(), f"{attr.GetPath()} at {t}"
