@@ -156,3 +156,39 @@ fn a_missing_or_non_usd_base_is_a_clear_error() {
     let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &empty, None)).unwrap_err().to_string();
     assert!(err.contains("no Mesh"), "{err}");
 }
+
+#[test]
+fn specs_metadata_references_and_relationships_land_as_authored() {
+    let text = with_pxr(|pxr| {
+        let layer = Layer::anonymous(pxr, "specs.usda")?;
+        layer.set_metadata(pxr, &LayerMetadata { custom_layer_data: Some(serde_json::json!({ "inputs": ["a.csv", "b.bvh"], "fps": 30, "nested": { "k": "v" } })), ..Default::default() })?;
+        layer.add_sublayer("./chest.usdc")?;
+        layer.prim(pxr, "/Root/Char", Specifier::Def, Some("SkelRoot"))?;
+        layer.set_prim_info(pxr, "/Root/Char", "kind", Value::Token("component"))?;
+        layer.prepend_api_schemas(pxr, "/Root/Char", &["SkelBindingAPI", "FatigueAPI"])?;
+        layer.prepend_reference(pxr, "/Root/Char", "./base.usda", Some("/root"))?;
+        layer.relationship(pxr, "/Root/Char", "skel:animationSource", &["/Root/Char/Anim"])?;
+        let options = AttrOptions { interpolation: Some("vertex"), element_size: Some(4), custom: true, doc: Some("weights"), custom_data: Some(serde_json::json!({ "unit": "1" })), ..Default::default() };
+        layer.attribute_with_default(pxr, "/Root/Char", "primvars:w", "float[]", &options, Value::FloatArray(&[0.25, 0.75]))?;
+        layer.over(pxr, "/Root/Char")?; // an existing def stays a def
+        layer.export_to_string()
+    })
+    .unwrap();
+    for expected in [
+        "@./chest.usdc@",
+        "def SkelRoot \"Char\"",
+        "kind = \"component\"",
+        "prepend apiSchemas = [\"SkelBindingAPI\", \"FatigueAPI\"]",
+        "prepend references = @./base.usda@</root>",
+        "rel skel:animationSource = </Root/Char/Anim>",
+        "custom float[] primvars:w = [0.25, 0.75]",
+        "elementSize = 4",
+        "interpolation = \"vertex\"",
+        "string unit = \"1\"",
+        "string[] inputs = [\"a.csv\", \"b.bvh\"]",
+        "int fps = 30",
+        "over \"Root\"",
+    ] {
+        assert!(text.contains(expected), "missing {expected:?} in:\n{text}");
+    }
+}
