@@ -488,7 +488,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
     }
     let written = staged.commit()?;
-    let layers = written.iter().map(|p| (p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), std::fs::metadata(p).map(|m| m.len()).unwrap_or(0))).collect();
+    let layers = summarize_files(&written, &request.out);
     Ok(AuthorSummary {
         out: request.out.clone(),
         frames: frame_count,
@@ -637,6 +637,28 @@ fn write_chest_blend_shapes(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, ske
     motion::author_weights(pxr, &layer, skel_root, &channels, &weights, &frames)?;
     layer.save()?;
     Ok(())
+}
+
+/// One row per layer for the summary: a layer's clip chunks and manifest are counted
+/// with it ("chest.usdc + 6 clips"), textures under their own name.
+fn summarize_files(written: &[PathBuf], out: &Path) -> Vec<(String, u64)> {
+    let mut rows: Vec<(String, u64, usize)> = Vec::new();
+    for path in written {
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        let relative = path.strip_prefix(crate::output::absolute(out)).unwrap_or(path).to_string_lossy().replace('\\', "/");
+        let (key, is_clip) = match relative.strip_prefix("clips/") {
+            Some(clip) => (format!("{}.usdc", clip.split('.').next().unwrap_or(clip)), !clip.ends_with(".manifest.usda")),
+            None => (relative.clone(), false),
+        };
+        match rows.iter_mut().find(|(k, _, _)| *k == key) {
+            Some(row) => {
+                row.1 += size;
+                row.2 += usize::from(is_clip);
+            }
+            None => rows.push((key, size, usize::from(is_clip))),
+        }
+    }
+    rows.into_iter().map(|(k, size, clips)| (if clips > 0 { format!("{k} + {clips} clips") } else { k }, size)).collect()
 }
 
 fn capture_label(input: &CaptureInput) -> String {

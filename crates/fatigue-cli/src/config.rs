@@ -19,7 +19,7 @@ pub fn apply(argv: Vec<String>) -> Result<Vec<String>, String> {
         format!("{path}:{line}: {}", e.message())
     })?;
     // The subcommand is the first argument that names one.
-    const SUBCOMMANDS: [&str; 8] = ["author", "demo", "synth", "features", "character", "inspect", "diff", "validate"];
+    const SUBCOMMANDS: [&str; 9] = ["author", "demo", "synth", "features", "character", "inspect", "diff", "validate", "report"];
     let Some(sub_at) = argv.iter().position(|a| SUBCOMMANDS.contains(&a.as_str())) else { return Ok(argv) };
     let sub = argv[sub_at].clone();
     let mut injected = Vec::new();
