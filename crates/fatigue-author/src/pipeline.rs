@@ -161,6 +161,8 @@ pub struct AuthorSummary {
     pub frames: usize,
     pub fps: f64,
     pub duration_s: f64,
+    /// Capture time (s) of shot frame 0 (the mocap start).
+    pub capture_start_s: f64,
     pub layers: Vec<(String, u64)>,
     pub seconds: f64,
     pub warnings: Vec<String>,
@@ -494,6 +496,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         frames: frame_count,
         fps,
         duration_s: frame_count as f64 / fps,
+        capture_start_s: offset_s,
         layers,
         seconds: started.elapsed().as_secs_f64(),
         warnings,
