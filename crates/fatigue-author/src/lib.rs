@@ -5,6 +5,7 @@
 //! through the bridge (`fatigue-pxr`), into a [`output::StagedOutput`] that lands all at
 //! once. It is the library behind `fatigue-usd author`/`demo` and the Python API.
 
+pub mod c3d_capture;
 pub mod character;
 pub mod clips;
 pub mod layers;

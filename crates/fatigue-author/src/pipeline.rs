@@ -109,6 +109,8 @@ pub struct AuthorRequest {
     /// Which part of the shot this run writes (whole, some chunks, or the rest).
     pub part: RunPart,
     pub show_progress: bool,
+    /// Optical markers (C3D) authored as time-sampled points beside the character.
+    pub markers: Option<PathBuf>,
 }
 
 /// What a run writes: farm nodes each write some chunks (`--frames A:B`), then one
@@ -150,6 +152,7 @@ impl AuthorRequest {
             chunk_frames: crate::clips::DEFAULT_CHUNK_FRAMES,
             part: RunPart::Whole,
             show_progress: false,
+            markers: None,
         }
     }
 }
@@ -173,11 +176,19 @@ pub struct AuthorSummary {
 /// Read and condition a capture.
 pub fn load_features(input: &CaptureInput, read: &ReadOptions) -> Result<(Capture, Features), AuthorError> {
     let capture = match input {
+        CaptureInput::File(p) if has_extension(p, "c3d") => {
+            let c3d = fatigue_motion::c3d::read_c3d(p)?;
+            crate::c3d_capture::capture_from_c3d(&c3d).map_err(AuthorError::Input)?
+        }
         CaptureInput::File(p) => fatigue_signals::read_capture(p, read)?,
         CaptureInput::InMemory { capture, .. } => (**capture).clone(),
     };
     let features = fatigue_signals::process(&capture, &ProcessOptions::default())?;
     Ok((capture, features))
+}
+
+fn has_extension(path: &Path, ext: &str) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case(ext))
 }
 
 fn progress_bar(show: bool, len: u64, what: &str) -> ProgressBar {
@@ -218,6 +229,9 @@ fn build_motion(pxr_character: &Character, source: &MotionSource, fps: Option<f6
     let Some(skeleton) = pxr_character.skeletons.first() else { return Ok(None) };
     Ok(Some(match source {
         MotionSource::Rest => motion::rest_pose(skeleton),
+        MotionSource::Bvh { path, .. } if has_extension(path, "c3d") => {
+            return Err(input_err!("{}: a C3D holds markers, not a skeleton to retarget; give it as --markers (and a BVH of the same take as --mocap)", path.display()));
+        }
         MotionSource::Bvh { path, joint_map, scale } => {
             let bvh = fatigue_motion::bvh::read_bvh(path)?;
             let source_joints: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
@@ -463,6 +477,16 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         }
         progress.finish_and_clear();
         sublayers.push("motion.usdc".into());
+    }
+
+    // markers: the optical markers, for comparison with the retargeted skeleton.
+    if let Some(markers) = &request.markers {
+        let c3d = fatigue_motion::c3d::read_c3d(markers)?;
+        if writes_layers {
+            let parent = character.root.clone();
+            layers::markers::write(pxr, &staged.path("markers.usdc"), &basics, &parent, &c3d, character.up_axis)?;
+        }
+        sublayers.push("markers.usdc".into());
     }
 
     // Root and shot.

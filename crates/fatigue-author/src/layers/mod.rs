@@ -6,6 +6,7 @@ pub mod anatomy;
 pub mod chest;
 pub mod droplets;
 pub mod face;
+pub mod markers;
 pub mod motion;
 pub mod skin;
 pub mod state;
@@ -15,7 +16,7 @@ use fatigue_rig::Character;
 use std::path::Path;
 
 /// File names of the per-effect layers, strongest first, as fatigue.usda sublayers them.
-pub const LAYER_ORDER: [&str; 7] = ["state.usda", "face.usda", "skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc", "motion.usdc"];
+pub const LAYER_ORDER: [&str; 8] = ["state.usda", "face.usda", "skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc", "motion.usdc", "markers.usdc"];
 
 /// What every layer of a shot shares: units and timing of the base, and the frame range.
 #[derive(Debug, Clone)]

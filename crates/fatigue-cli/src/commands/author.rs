@@ -36,6 +36,9 @@ pub struct AuthorArgs {
     /// Mocap take (BVH) retargeted onto the base skeleton.
     #[arg(long)]
     pub mocap: Option<PathBuf>,
+    /// Optical markers (C3D) to author beside the character as time-sampled points.
+    #[arg(long)]
+    pub markers: Option<PathBuf>,
     /// Joint map TOML (mocap joint = "asset joint"); default: detected presets.
     #[arg(long)]
     pub joint_map: Option<PathBuf>,
@@ -126,6 +129,7 @@ pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest,
     r.skin_step = args.skin_step.max(1);
     r.anatomy = !args.no_anatomy;
     r.droplets = !args.no_droplets;
+    r.markers = args.markers.clone();
     r.chunk_frames = args.chunk_frames;
     r.part = match (&args.frames, args.assemble) {
         (Some(range), _) => fatigue_author::pipeline::RunPart::Chunks(range.clone()),
