@@ -173,14 +173,19 @@ pub struct AuthorSummary {
     pub estimated: Vec<String>,
 }
 
+/// Read a capture file or folder of any supported kind, C3D analog channels included.
+pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorError> {
+    if has_extension(path, "c3d") {
+        let c3d = fatigue_motion::c3d::read_c3d(path)?;
+        return crate::c3d_capture::capture_from_c3d(&c3d).map_err(AuthorError::Input);
+    }
+    Ok(fatigue_signals::read_capture(path, read)?)
+}
+
 /// Read and condition a capture.
 pub fn load_features(input: &CaptureInput, read: &ReadOptions) -> Result<(Capture, Features), AuthorError> {
     let capture = match input {
-        CaptureInput::File(p) if has_extension(p, "c3d") => {
-            let c3d = fatigue_motion::c3d::read_c3d(p)?;
-            crate::c3d_capture::capture_from_c3d(&c3d).map_err(AuthorError::Input)?
-        }
-        CaptureInput::File(p) => fatigue_signals::read_capture(p, read)?,
+        CaptureInput::File(p) => read_capture(p, read)?,
         CaptureInput::InMemory { capture, .. } => (**capture).clone(),
     };
     let features = fatigue_signals::process(&capture, &ProcessOptions::default())?;

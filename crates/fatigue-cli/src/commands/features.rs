@@ -35,7 +35,7 @@ pub fn parse_span(text: &str) -> Result<(f64, f64), String> {
 
 pub fn run(args: FeaturesArgs, verbosity: Verbosity) -> Result<i32, Failure> {
     let read = fatigue_signals::ReadOptions { ekg_channel: args.ekg_channel.clone(), exercise_s: args.exercise, ttl_threshold_v: args.ttl_threshold, ..Default::default() };
-    let capture = fatigue_signals::read_capture(&args.capture, &read)?;
+    let capture = fatigue_author::pipeline::read_capture(&args.capture, &read)?;
     let process = fatigue_signals::ProcessOptions { ekg_channel: args.ekg_channel.clone(), ttl_threshold_v: args.ttl_threshold, exercise_s: args.exercise, ..Default::default() };
     let features = fatigue_signals::process(&capture, &process)?;
     if args.json {

@@ -51,7 +51,7 @@ pub fn run(args: InspectArgs, verbosity: Verbosity) -> Result<i32, Failure> {
         }
         return Ok(EXIT_OK);
     }
-    let capture = fatigue_signals::read_capture(&args.path, &fatigue_signals::ReadOptions::default())?;
+    let capture = fatigue_author::pipeline::read_capture(&args.path, &fatigue_signals::ReadOptions::default())?;
     if args.json {
         let channels: Vec<_> = capture.channels.iter().map(|c| {
             let (lo, hi) = c.samples.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));

@@ -41,7 +41,7 @@ pub fn run(args: ReportArgs, verbosity: Verbosity) -> Result<i32, Failure> {
         }
     }
     let read = fatigue_signals::ReadOptions { exercise_s: args.exercise, ..Default::default() };
-    let capture = fatigue_signals::read_capture(&args.capture, &read)?;
+    let capture = fatigue_author::pipeline::read_capture(&args.capture, &read)?;
     let process = fatigue_signals::ProcessOptions { exercise_s: args.exercise, ..Default::default() };
     let features = fatigue_signals::process(&capture, &process)?;
     let profile = match &args.subject {
