@@ -41,7 +41,7 @@ impl ClipPlan {
 
     pub fn chunks(&self) -> Vec<Range<usize>> {
         if !self.chunked() {
-            return vec![0..self.frame_count];
+            return std::iter::once(0..self.frame_count).collect();
         }
         (0..self.frame_count).step_by(self.chunk_frames).map(|s| s..(s + self.chunk_frames).min(self.frame_count)).collect()
     }
@@ -59,10 +59,14 @@ pub fn manifest_name(layer: &str) -> String {
     format!("clips/{layer}.manifest.usda")
 }
 
+/// Authors a layer's samples for a frame range (see [`write_heavy_layer`]).
+pub type SampleWriter<'w> = dyn FnMut(&Layer<'_>, Range<usize>) -> Result<(), PxrError> + 'w;
+
 /// Write one heavy layer. `write_static` authors what never changes on the layer itself;
 /// `write_samples(layer, frames)` declares the animated attributes (over prims + attribute
 /// specs) and writes the samples needed to evaluate any time in `frames` exactly — with an
 /// empty range it only declares (that is the manifest). `animated_prims` get the clips.
+#[allow(clippy::too_many_arguments)]
 pub fn write_heavy_layer(
     pxr: &Pxr<'_>,
     staged: &mut StagedOutput,
@@ -72,7 +76,7 @@ pub fn write_heavy_layer(
     plan: &ClipPlan,
     animated_prims: &[String],
     write_static: &mut dyn FnMut(&Layer<'_>) -> Result<(), PxrError>,
-    write_samples: &mut dyn FnMut(&Layer<'_>, Range<usize>) -> Result<(), PxrError>,
+    write_samples: &mut SampleWriter<'_>,
 ) -> Result<(), PxrError> {
     if !plan.chunked() {
         if plan.write_layers {

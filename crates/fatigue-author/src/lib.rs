@@ -8,6 +8,7 @@
 pub mod c3d_capture;
 pub mod character;
 pub mod clips;
+pub mod error;
 pub mod layers;
 pub mod output;
 pub mod pipeline;

@@ -154,6 +154,28 @@ pub fn relative_asset_path(target: &Path, from: &Path) -> String {
     if rel.starts_with("..") { rel } else { format!("./{rel}") }
 }
 
+/// One row per layer for the summary: a layer's clip chunks and manifest are counted
+/// with it ("chest.usdc + 6 clips"), textures under their own name.
+pub fn summarize_files(written: &[PathBuf], out: &Path) -> Vec<(String, u64)> {
+    let mut rows: Vec<(String, u64, usize)> = Vec::new();
+    for path in written {
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        let relative = path.strip_prefix(absolute(out)).unwrap_or(path).to_string_lossy().replace('\\', "/");
+        let (key, is_clip) = match relative.strip_prefix("clips/") {
+            Some(clip) => (format!("{}.usdc", clip.split('.').next().unwrap_or(clip)), !clip.ends_with(".manifest.usda")),
+            None => (relative.clone(), false),
+        };
+        match rows.iter_mut().find(|(k, _, _)| *k == key) {
+            Some(row) => {
+                row.1 += size;
+                row.2 += usize::from(is_clip);
+            }
+            None => rows.push((key, size, usize::from(is_clip))),
+        }
+    }
+    rows.into_iter().map(|(k, size, clips)| (if clips > 0 { format!("{k} + {clips} clips") } else { k }, size)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -186,7 +208,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let base = dir.path().join("shot.usda");
         std::fs::write(&base, "#usda 1.0\n").unwrap();
-        let err = StagedOutput::prepare(dir.path(), &[base.clone()], &["shot.usda"]).err().unwrap().to_string();
+        let err = StagedOutput::prepare(dir.path(), std::slice::from_ref(&base), &["shot.usda"]).err().unwrap().to_string();
         assert!(err.contains("overwrite the base asset"), "{err}");
         assert_eq!(std::fs::read_to_string(&base).unwrap(), "#usda 1.0\n");
     }

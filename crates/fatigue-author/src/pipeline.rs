@@ -9,7 +9,7 @@ use fatigue_motion::SkelAnimation;
 use fatigue_physiology::{FrameParams, Model, ParamOptions, Profile};
 use fatigue_pxr::{with_pxr, Pxr};
 use fatigue_rig::regions::{find_regions, MeshRegions, RegionConfig};
-use fatigue_rig::{Character, Mesh};
+use fatigue_rig::Character;
 use fatigue_signals::{Capture, Features, ProcessOptions, ReadOptions};
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -17,47 +17,10 @@ use sha2::Digest;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Everything that can stop a run; the message names the file and the place.
-#[derive(Debug, thiserror::Error)]
-pub enum AuthorError {
-    /// Bad input or usage (exit code 2).
-    #[error("{0}")]
-    Input(String),
-}
+pub use crate::error::AuthorError;
 
 macro_rules! input_err {
     ($($t:tt)*) => { AuthorError::Input(format!($($t)*)) };
-}
-
-impl From<fatigue_pxr::PxrError> for AuthorError {
-    fn from(e: fatigue_pxr::PxrError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
-}
-impl From<fatigue_signals::SignalError> for AuthorError {
-    fn from(e: fatigue_signals::SignalError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
-}
-impl From<fatigue_physiology::PhysiologyError> for AuthorError {
-    fn from(e: fatigue_physiology::PhysiologyError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
-}
-impl From<fatigue_motion::MotionError> for AuthorError {
-    fn from(e: fatigue_motion::MotionError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
-}
-impl From<fatigue_rig::RigError> for AuthorError {
-    fn from(e: fatigue_rig::RigError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
-}
-impl From<crate::output::OutputError> for AuthorError {
-    fn from(e: crate::output::OutputError) -> Self {
-        AuthorError::Input(e.to_string())
-    }
 }
 
 /// How the chest is authored.
@@ -257,51 +220,6 @@ fn sweat_mask(r: &MeshRegions) -> Vec<f32> {
     (0..r.chest.len()).map(|v| (r.flush[v] + r.chest[v] + 0.6 * r.abdomen[v]).min(1.0)).collect()
 }
 
-/// Face shapes for meshes that have none that fit: jaw drop under the mouth, nostrils out.
-fn face_shapes(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -> Vec<chest::ShapeTarget> {
-    let to_units = 1.0 / meters_per_unit as f32;
-    let up = r.frame.up;
-    let left = r.frame.left;
-    let weighted_centre = |w: &[f32]| {
-        let (mut sum, mut total) = (Vec3::ZERO, 0.0);
-        for (p, &wi) in mesh.points.iter().zip(w) {
-            sum += *p * wi;
-            total += wi;
-        }
-        (total > 0.0).then(|| sum / total)
-    };
-    let mut shapes = Vec::new();
-    if let Some(mouth_centre) = weighted_centre(&r.mouth) {
-        let (mut idx, mut off) = (Vec::new(), Vec::new());
-        for (i, p) in mesh.points.iter().enumerate() {
-            let below = (mouth_centre - *p).dot(up);
-            // The lower lip and chin drop about 1.5 cm with the jaw; the upper lip stays.
-            let w = r.mouth[i].max(r.face[i] * fatigue_rig::geometry::smoothstep(0.0, 0.02 * to_units, below) * 0.8);
-            if w > 1e-3 && below > -0.004 * to_units {
-                idx.push(i as i32);
-                off.push(-up * (0.015 * to_units * w));
-            }
-        }
-        if !idx.is_empty() {
-            shapes.push(chest::ShapeTarget { name: "jawOpen".into(), point_indices: idx, offsets: off });
-        }
-    }
-    if let Some(nose_centre) = weighted_centre(&r.nostrils) {
-        let (mut idx, mut off) = (Vec::new(), Vec::new());
-        for (i, p) in mesh.points.iter().enumerate() {
-            if r.nostrils[i] > 1e-3 {
-                let side = (*p - nose_centre).dot(left).signum();
-                idx.push(i as i32);
-                off.push(left * side * (0.002 * to_units * r.nostrils[i]));
-            }
-        }
-        if !idx.is_empty() {
-            shapes.push(chest::ShapeTarget { name: "nostrilFlare".into(), point_indices: idx, offsets: off });
-        }
-    }
-    shapes
-}
-
 /// Side of the square flush-mask texture, texels.
 const FLUSH_TEXTURE_SIZE: usize = 512;
 
@@ -354,7 +272,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         for (i, (mesh, r)) in character.meshes.iter().zip(&regions).enumerate() {
             let has_fitting = mesh.blend_shapes.iter().any(|b| face::channel_of(&b.name).is_some());
             if !has_fitting && mesh.skinning.is_some() {
-                let shapes = face_shapes(mesh, r, character.meters_per_unit);
+                let shapes = face::shapes_from_regions(mesh, r, character.meters_per_unit);
                 if !shapes.is_empty() {
                     added.push(face::AddedFace { mesh: i, shapes });
                 }
@@ -431,9 +349,9 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
             let Some(skel_root) = &skel_root else {
                 return Err(input_err!("{}: --chest blendshapes needs a skinned character under a SkelRoot; use --chest points", request.base.display()));
             };
-            let shapes = ChestShapes { character: &character, models: &chest_models, face_channels: &face_channels, face_added: &face_added };
+            let shapes = chest::BlendShapeInputs { character: &character, models: &chest_models, face_channels: &face_channels, face_added: &face_added };
             if writes_layers {
-                write_chest_blend_shapes(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
+                chest::write_blend_shapes_layer(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
             }
         }
     }
@@ -453,7 +371,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                 Some(anatomy::OrganBinding { skeleton: s.skeleton.clone(), chest_joint: chest_joint as i32, geom_bind_transform: s.geom_bind_transform })
             });
             let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
-            let organs = organ_tracks(&anatomy_model, &params);
+            let organs = anatomy::organs_of(&anatomy_model, &params);
             let progress = progress_bar(request.show_progress, frame_count as u64, "anatomy");
             anatomy::write(pxr, &mut staged, "anatomy.usdc", &basics, &parent, organs, binding.as_ref(), &plan, &progress)?;
             progress.finish_and_clear();
@@ -519,7 +437,7 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
     }
     let written = staged.commit()?;
-    let layers = summarize_files(&written, &request.out);
+    let layers = crate::output::summarize_files(&written, &request.out);
     Ok(AuthorSummary {
         out: request.out.clone(),
         frames: frame_count,
@@ -574,123 +492,6 @@ fn check_chunks_present(out: &Path, plan: &crate::clips::ClipPlan, layers: &[Str
         }
     }
     Ok(())
-}
-
-/// Lung and heart organs get per-frame points; rib cage and spine stay at rest.
-fn organ_tracks<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a FrameParams) -> Vec<anatomy::Organ<'a>> {
-    anatomy
-        .organs
-        .iter()
-        .enumerate()
-        .map(|(k, organ)| {
-            let animated = organ.name.starts_with("lung") || organ.name == "heart";
-            anatomy::Organ {
-                name: organ_prim_name(&organ.name),
-                face_vertex_counts: organ.face_vertex_counts.clone(),
-                face_vertex_indices: organ.face_vertex_indices.clone(),
-                color: organ.color,
-                rest_points: organ.points.clone(),
-                animated: animated.then(|| {
-                    Box::new(move |f: usize, out: &mut [Vec3]| {
-                        let organs = anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f]);
-                        out.copy_from_slice(&organs[k].points);
-                    }) as Box<dyn Fn(usize, &mut [Vec3]) + Sync + Send + 'a>
-                }),
-            }
-        })
-        .collect()
-}
-
-/// "lung_left" -> "LungLeft" (prim names in the USD naming style).
-fn organ_prim_name(name: &str) -> String {
-    name.split('_').map(|w| {
-        let mut c = w.chars();
-        c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
-    }).collect()
-}
-
-struct ChestShapes<'a> {
-    character: &'a Character,
-    models: &'a [(usize, fatigue_rig::chest::ChestModel)],
-    face_channels: &'a [String],
-    face_added: &'a [(usize, Vec<(String, String)>)],
-}
-
-/// Nominal amounts the chest targets are built at: weight 1 = this much change.
-const CHEST_SHAPE_LITRES: f32 = 1.0;
-const HEART_SHAPE_ML: f32 = 70.0;
-
-/// `--chest blendshapes`: three sparse targets per mesh, weights in the SkelAnimation.
-/// USD arrays do not merge across layers, so this layer carries the complete lists
-/// (the face's channels too): muting it falls back to the face layer's lists.
-fn write_chest_blend_shapes(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, skel_root: &str, shapes: &ChestShapes<'_>, params: &FrameParams) -> Result<(), AuthorError> {
-    let layer = basics.create_layer(pxr, path, "chest")?;
-    let mut channels: Vec<String> = shapes.face_channels.to_vec();
-    for (i, model) in shapes.models {
-        let mesh = &shapes.character.meshes[*i];
-        let basis = model.basis();
-        let to_target = |name: &str, sparse: &[(u32, Vec3)], scale: f32| chest::ShapeTarget {
-            name: name.to_string(),
-            point_indices: sparse.iter().map(|(v, _)| *v as i32).collect(),
-            offsets: sparse.iter().map(|(_, d)| *d * scale).collect(),
-        };
-        let targets = vec![
-            to_target("fatigueChestExpand", &basis.rib_per_litre, CHEST_SHAPE_LITRES),
-            to_target("fatigueAbdomenOut", &basis.abdomen_per_litre, CHEST_SHAPE_LITRES),
-            to_target("fatigueHeartbeat", &basis.heart_per_ml, HEART_SHAPE_ML),
-        ];
-        let mut existing: Vec<(String, String)> = mesh.blend_shapes.iter().map(|b| (b.name.clone(), b.path.clone())).collect();
-        if let Some((_, added)) = shapes.face_added.iter().find(|(m, _)| m == i) {
-            existing.extend(added.iter().cloned());
-        }
-        chest::author_blend_shapes(pxr, &layer, &mesh.path, &existing, &targets)?;
-        for t in &targets {
-            if !channels.contains(&t.name) {
-                channels.push(t.name.clone());
-            }
-        }
-    }
-    let lung_rest = params.lung_rest_volume_l;
-    let heart_rest = params.heart_rest_volume_ml;
-    let weights = |f: usize, out: &mut [f32]| {
-        for (w, name) in out.iter_mut().zip(&channels) {
-            *w = match name.as_str() {
-                "fatigueChestExpand" | "fatigueAbdomenOut" => (params.lung_volume_l[f] - lung_rest) / CHEST_SHAPE_LITRES,
-                "fatigueHeartbeat" => (params.heart_volume_ml[f] - heart_rest) / HEART_SHAPE_ML,
-                other => match face::channel_of(other) {
-                    Some(face::FaceChannel::Mouth) => params.mouth_open[f].clamp(0.0, 1.0),
-                    Some(face::FaceChannel::Nostril) => params.nostril_flare[f].clamp(0.0, 1.0),
-                    None => 0.0,
-                },
-            };
-        }
-    };
-    let frames: Vec<usize> = (0..basics.frame_count).collect();
-    motion::author_weights(pxr, &layer, skel_root, &channels, &weights, &frames)?;
-    layer.save()?;
-    Ok(())
-}
-
-/// One row per layer for the summary: a layer's clip chunks and manifest are counted
-/// with it ("chest.usdc + 6 clips"), textures under their own name.
-fn summarize_files(written: &[PathBuf], out: &Path) -> Vec<(String, u64)> {
-    let mut rows: Vec<(String, u64, usize)> = Vec::new();
-    for path in written {
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-        let relative = path.strip_prefix(crate::output::absolute(out)).unwrap_or(path).to_string_lossy().replace('\\', "/");
-        let (key, is_clip) = match relative.strip_prefix("clips/") {
-            Some(clip) => (format!("{}.usdc", clip.split('.').next().unwrap_or(clip)), !clip.ends_with(".manifest.usda")),
-            None => (relative.clone(), false),
-        };
-        match rows.iter_mut().find(|(k, _, _)| *k == key) {
-            Some(row) => {
-                row.1 += size;
-                row.2 += usize::from(is_clip);
-            }
-            None => rows.push((key, size, usize::from(is_clip))),
-        }
-    }
-    rows.into_iter().map(|(k, size, clips)| (if clips > 0 { format!("{k} + {clips} clips") } else { k }, size)).collect()
 }
 
 fn capture_label(input: &CaptureInput) -> String {

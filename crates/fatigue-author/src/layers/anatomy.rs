@@ -5,11 +5,12 @@
 //! chest joint so they ride along with the motion, and the lungs and heart carry
 //! time-sampled points from the same volumes that drive the skin.
 
-use super::chest::{author_points, PointsTrack};
+use super::chest::{author_points, FramePoints, PointsTrack};
 use super::ShotBasics;
 use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
 use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
+use fatigue_physiology::FrameParams;
 use glam::{DMat4, Vec3};
 use indicatif::ProgressBar;
 
@@ -20,7 +21,7 @@ pub struct Organ<'a> {
     pub color: [f32; 3],
     pub rest_points: Vec<Vec3>,
     /// Animated organs (lungs, heart) give their points per frame.
-    pub animated: Option<Box<dyn Fn(usize, &mut [Vec3]) + Sync + Send + 'a>>,
+    pub animated: Option<FramePoints<'a>>,
 }
 
 /// How the organs attach to the character's skeleton.
@@ -97,3 +98,37 @@ pub fn extent_of(points: &[Vec3]) -> [Vec3; 2] {
     let hi = points.iter().copied().fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
     if points.is_empty() { [Vec3::ZERO; 2] } else { [lo, hi] }
 }
+
+/// Lung and heart organs get per-frame points; rib cage and spine stay at rest.
+pub fn organs_of<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a FrameParams) -> Vec<Organ<'a>> {
+    anatomy
+        .organs
+        .iter()
+        .enumerate()
+        .map(|(k, organ)| {
+            let animated = organ.name.starts_with("lung") || organ.name == "heart";
+            Organ {
+                name: organ_prim_name(&organ.name),
+                face_vertex_counts: organ.face_vertex_counts.clone(),
+                face_vertex_indices: organ.face_vertex_indices.clone(),
+                color: organ.color,
+                rest_points: organ.points.clone(),
+                animated: animated.then(|| {
+                    Box::new(move |f: usize, out: &mut [Vec3]| {
+                        let organs = anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f]);
+                        out.copy_from_slice(&organs[k].points);
+                    }) as FramePoints<'a>
+                }),
+            }
+        })
+        .collect()
+}
+
+/// "lung_left" -> "LungLeft" (prim names in the USD naming style).
+fn organ_prim_name(name: &str) -> String {
+    name.split('_').map(|w| {
+        let mut c = w.chars();
+        c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+    }).collect()
+}
+

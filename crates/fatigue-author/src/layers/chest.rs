@@ -10,16 +10,22 @@ use super::ShotBasics;
 use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
 use fatigue_pxr::{AttrOptions, Pxr, PxrError, Specifier, Value, Variability};
+use super::{face, motion};
+use fatigue_physiology::FrameParams;
+use fatigue_rig::Character;
 use glam::Vec3;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
+
+/// Writes one frame's points into the slice it is given.
+pub type FramePoints<'a> = Box<dyn Fn(usize, &mut [Vec3]) + Sync + Send + 'a>;
 
 /// One mesh's points over time.
 pub struct PointsTrack<'a> {
     pub mesh_path: String,
     pub point_count: usize,
     /// Writes frame `f`'s points into the slice (length `point_count`).
-    pub evaluate: Box<dyn Fn(usize, &mut [Vec3]) + Sync + Send + 'a>,
+    pub evaluate: FramePoints<'a>,
 }
 
 /// Frames computed in parallel before they are handed to pxr: enough to keep both cores
@@ -99,3 +105,67 @@ pub fn author_blend_shapes(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, mesh_p
     layer.relationship(pxr, mesh_path, "skel:blendShapeTargets", &target_refs)?;
     Ok(names)
 }
+
+/// What the blend-shape chest needs besides the fitted models.
+pub struct BlendShapeInputs<'a> {
+    pub character: &'a Character,
+    pub models: &'a [(usize, fatigue_rig::chest::ChestModel)],
+    pub face_channels: &'a [String],
+    pub face_added: &'a [(usize, Vec<(String, String)>)],
+}
+
+/// Nominal amounts the chest targets are built at: weight 1 = this much change.
+const CHEST_SHAPE_LITRES: f32 = 1.0;
+const HEART_SHAPE_ML: f32 = 70.0;
+
+/// `--chest blendshapes`: three sparse targets per mesh, weights in the SkelAnimation.
+/// USD arrays do not merge across layers, so this layer carries the complete lists
+/// (the face's channels too): muting it falls back to the face layer's lists.
+pub fn write_blend_shapes_layer(pxr: &Pxr<'_>, path: &std::path::Path, basics: &ShotBasics, skel_root: &str, shapes: &BlendShapeInputs<'_>, params: &FrameParams) -> Result<(), PxrError> {
+    let layer = basics.create_layer(pxr, path, "chest")?;
+    let mut channels: Vec<String> = shapes.face_channels.to_vec();
+    for (i, model) in shapes.models {
+        let mesh = &shapes.character.meshes[*i];
+        let basis = model.basis();
+        let to_target = |name: &str, sparse: &[(u32, Vec3)], scale: f32| ShapeTarget {
+            name: name.to_string(),
+            point_indices: sparse.iter().map(|(v, _)| *v as i32).collect(),
+            offsets: sparse.iter().map(|(_, d)| *d * scale).collect(),
+        };
+        let targets = vec![
+            to_target("fatigueChestExpand", &basis.rib_per_litre, CHEST_SHAPE_LITRES),
+            to_target("fatigueAbdomenOut", &basis.abdomen_per_litre, CHEST_SHAPE_LITRES),
+            to_target("fatigueHeartbeat", &basis.heart_per_ml, HEART_SHAPE_ML),
+        ];
+        let mut existing: Vec<(String, String)> = mesh.blend_shapes.iter().map(|b| (b.name.clone(), b.path.clone())).collect();
+        if let Some((_, added)) = shapes.face_added.iter().find(|(m, _)| m == i) {
+            existing.extend(added.iter().cloned());
+        }
+        author_blend_shapes(pxr, &layer, &mesh.path, &existing, &targets)?;
+        for t in &targets {
+            if !channels.contains(&t.name) {
+                channels.push(t.name.clone());
+            }
+        }
+    }
+    let lung_rest = params.lung_rest_volume_l;
+    let heart_rest = params.heart_rest_volume_ml;
+    let weights = |f: usize, out: &mut [f32]| {
+        for (w, name) in out.iter_mut().zip(&channels) {
+            *w = match name.as_str() {
+                "fatigueChestExpand" | "fatigueAbdomenOut" => (params.lung_volume_l[f] - lung_rest) / CHEST_SHAPE_LITRES,
+                "fatigueHeartbeat" => (params.heart_volume_ml[f] - heart_rest) / HEART_SHAPE_ML,
+                other => match face::channel_of(other) {
+                    Some(face::FaceChannel::Mouth) => params.mouth_open[f].clamp(0.0, 1.0),
+                    Some(face::FaceChannel::Nostril) => params.nostril_flare[f].clamp(0.0, 1.0),
+                    None => 0.0,
+                },
+            };
+        }
+    };
+    let frames: Vec<usize> = (0..basics.frame_count).collect();
+    motion::author_weights(pxr, &layer, skel_root, &channels, &weights, &frames)?;
+    layer.save()?;
+    Ok(())
+}
+

@@ -5,6 +5,8 @@
 //! from the face regions. Weights ride in the character's SkelAnimation.
 
 use super::chest::{author_blend_shapes, ShapeTarget};
+use fatigue_rig::regions::MeshRegions;
+use glam::Vec3;
 use super::ShotBasics;
 use fatigue_physiology::FrameParams;
 use fatigue_pxr::{Pxr, PxrError};
@@ -82,3 +84,49 @@ pub fn write(
     layer.save()?;
     Ok(channel_names)
 }
+
+/// Face shapes for meshes that have none that fit: jaw drop under the mouth, nostrils out.
+pub fn shapes_from_regions(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -> Vec<ShapeTarget> {
+    let to_units = 1.0 / meters_per_unit as f32;
+    let up = r.frame.up;
+    let left = r.frame.left;
+    let weighted_centre = |w: &[f32]| {
+        let (mut sum, mut total) = (Vec3::ZERO, 0.0);
+        for (p, &wi) in mesh.points.iter().zip(w) {
+            sum += *p * wi;
+            total += wi;
+        }
+        (total > 0.0).then(|| sum / total)
+    };
+    let mut shapes = Vec::new();
+    if let Some(mouth_centre) = weighted_centre(&r.mouth) {
+        let (mut idx, mut off) = (Vec::new(), Vec::new());
+        for (i, p) in mesh.points.iter().enumerate() {
+            let below = (mouth_centre - *p).dot(up);
+            // The lower lip and chin drop about 1.5 cm with the jaw; the upper lip stays.
+            let w = r.mouth[i].max(r.face[i] * fatigue_rig::geometry::smoothstep(0.0, 0.02 * to_units, below) * 0.8);
+            if w > 1e-3 && below > -0.004 * to_units {
+                idx.push(i as i32);
+                off.push(-up * (0.015 * to_units * w));
+            }
+        }
+        if !idx.is_empty() {
+            shapes.push(ShapeTarget { name: "jawOpen".into(), point_indices: idx, offsets: off });
+        }
+    }
+    if let Some(nose_centre) = weighted_centre(&r.nostrils) {
+        let (mut idx, mut off) = (Vec::new(), Vec::new());
+        for (i, p) in mesh.points.iter().enumerate() {
+            if r.nostrils[i] > 1e-3 {
+                let side = (*p - nose_centre).dot(left).signum();
+                idx.push(i as i32);
+                off.push(left * side * (0.002 * to_units * r.nostrils[i]));
+            }
+        }
+        if !idx.is_empty() {
+            shapes.push(ShapeTarget { name: "nostrilFlare".into(), point_indices: idx, offsets: off });
+        }
+    }
+    shapes
+}
+

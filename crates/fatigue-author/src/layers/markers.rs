@@ -57,9 +57,9 @@ pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, parent: &str, c3d:
     let n = c3d.point_labels.len();
     let mut last = vec![Vec3::ZERO; n];
     // Seed held positions with each marker's first sighting so a leading gap sits still.
-    for m in 0..n {
+    for (m, held) in last.iter_mut().enumerate() {
         if let Some(p) = c3d.frames.iter().find_map(|f| f.get(m).copied().flatten()) {
-            last[m] = to_stage(p, unit, basics.meters_per_unit, up);
+            *held = to_stage(p, unit, basics.meters_per_unit, up);
         }
     }
     let last_code = basics.end_time_code();
