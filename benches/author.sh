@@ -2,7 +2,7 @@
 # A whole take against plain usd-core (issue 9, benchmark 2): `fatigue-usd author`'s
 # pipeline, all layers on, for a synthetic capture and procedural jumping jacks on the
 # procedural character; against the time a plain Python Sdf script needs to write that
-# take's chest time samples alone (the same arrays, read back from our chest.usdc and
+# take's chest time samples alone (the same arrays, read back from our chest layers and
 # prebuilt as numpy before its clock starts), into .usdc.
 # Prints both sides (median of the runs, which alternate between the sides), where our time
 # goes layer by layer (wall and CPU), the ratio and the goal (<= 2x).
@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
         --chunk-frames) chunk=(--chunk-frames "$2"); shift 2 ;;
         --runs) runs="$2"; shift 2 ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
         *) echo "author.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
     esac
 done

@@ -15,7 +15,7 @@ while [ $# -gt 0 ]; do
         --points) points="$2"; shift 2 ;;
         --runs) runs="$2"; shift 2 ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
         *) echo "bridge.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
     esac
 done

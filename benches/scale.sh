@@ -20,7 +20,7 @@ while [ $# -gt 0 ]; do
         --vertices) vertices="$2"; shift 2 ;;
         --chunk-frames) chunk=(--chunk-frames "$2"); shift 2 ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
         *) echo "scale.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
     esac
 done

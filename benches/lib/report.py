@@ -102,6 +102,20 @@ def scale(paths):
             row = next((r for r in t["layers"] if r["layer"] == name), None)
             cells.append(f"{1000.0 * row['seconds'] / t['frames']:11.3f}" if row else f"{'-':>11}")
         print(f"  {name:15}" + "".join(cells))
+    reset = all(t.get("peak_rss_reset") for t in takes)
+    print("peak RSS (MiB) reached by the end of each layer (where the memory goes):")
+    if reset:
+        print(f"  {'(building inputs)':15}" + "".join(f"{t['peak_rss_building_inputs_mib']:11.0f}" for t in takes)
+              + "   (the bench's synthetic capture and its truth curves; the peak is reset after this)")
+    print(f"  {'before author':15}" + "".join(f"{t['peak_rss_before_author_mib']:11.0f}" for t in takes)
+          + "   (live inputs held by the request: character on disk, capture in memory)")
+    for name in names:
+        cells = []
+        for t in takes:
+            row = next((r for r in t["layers"] if r["layer"] == name), None)
+            peak = row.get("peak_rss_mib_after") if row else None
+            cells.append(f"{peak:11.0f}" if peak is not None else f"{'-':>11}")
+        print(f"  {name:15}" + "".join(cells))
     if len(takes) < 2:
         return
     shortest, longest = takes[0], takes[-1]

@@ -61,8 +61,9 @@ pub struct AuthorRequest {
     /// Seconds on the capture timeline of shot frame 0; None = TTL edge, else 0.
     pub mocap_offset_s: Option<f64>,
     pub read_options: ReadOptions,
-    /// Skin primvars are sampled every this many frames (flush and sweat are slow).
-    pub skin_step: usize,
+    /// Skin primvars are sampled every this many frames (flush and sweat change over
+    /// seconds); None: twice a second.
+    pub skin_step: Option<usize>,
     pub anatomy: bool,
     pub droplets: bool,
     /// Frames to author when the shot has no mocap (None: the whole capture).
@@ -108,7 +109,7 @@ impl AuthorRequest {
             model: Model::Data,
             mocap_offset_s: None,
             read_options: ReadOptions::default(),
-            skin_step: 6,
+            skin_step: None,
             anatomy: true,
             droplets: true,
             frame_count: None,
@@ -143,6 +144,14 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
         return crate::c3d_capture::capture_from_c3d(&c3d).map_err(AuthorError::Input);
     }
     Ok(fatigue_signals::read_capture(path, read)?)
+}
+
+/// Condition a capture, holding it only as long as that takes.
+pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
+    Ok(match input {
+        CaptureInput::File(p) => fatigue_signals::process(&read_capture(p, read)?, &ProcessOptions::default())?,
+        CaptureInput::InMemory { capture, .. } => fatigue_signals::process(capture, &ProcessOptions::default())?,
+    })
 }
 
 /// Read and condition a capture.
@@ -220,13 +229,19 @@ fn sweat_mask(r: &MeshRegions) -> Vec<f32> {
     (0..r.chest.len()).map(|v| (r.flush[v] + r.chest[v] + 0.6 * r.abdomen[v]).min(1.0)).collect()
 }
 
+/// Skin samples a second: flush and sweat are smoothed over tens of seconds (docs/model.md),
+/// so two a second, linearly interpolated by USD, lose nothing visible.
+const SKIN_SAMPLES_PER_SECOND: f64 = 2.0;
+
 /// Side of the square flush-mask texture, texels.
 const FLUSH_TEXTURE_SIZE: usize = 512;
 
 /// Run the whole job into `request.out`.
 pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     let started = Instant::now();
-    let (_capture, features) = load_features(&request.capture, &request.read_options)?;
+    // Only the features go on: the full-rate capture is released here (an hour at
+    // 2048 Hz is hundreds of MB), and an in-memory one is conditioned without a copy.
+    let features = features_of(&request.capture, &request.read_options)?;
     with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
 }
 
@@ -308,7 +323,8 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         let masks: Vec<(&'static str, Vec<f32>)> = r.regions().iter().map(|(n, w, _)| (*n, w.to_vec())).collect();
         skin_meshes.push(skin::SkinMesh { path: &mesh.path, point_count: mesh.points.len(), masks, flush_mask: r.flush.clone(), sweat_mask: sweat_mask(r), surface, flush_texture });
     }
-    skin::write(pxr, &mut staged, "skin.usdc", &basics, &skin_meshes, &params, request.skin_step, &plan)?;
+    let skin_step = request.skin_step.unwrap_or_else(|| (fps / SKIN_SAMPLES_PER_SECOND).round().max(1.0) as usize);
+    skin::write(pxr, &mut staged, "skin.usdc", &basics, &skin_meshes, &params, skin_step, &plan)?;
     sublayers.push("skin.usdc".into());
 
     // chest: the organ model's displacement of the rest points.

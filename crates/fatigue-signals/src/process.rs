@@ -102,9 +102,12 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
             ),
         });
     }
-    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = rayon::join(
+    // Each channel's conditioning holds a dozen full-rate intermediates; run them side
+    // by side only while that stays small, so an hour-long capture keeps memory bounded.
+    let parallel = capture.channels.iter().map(|c| c.samples.len()).sum::<usize>() <= PARALLEL_SAMPLE_LIMIT;
+    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = maybe_join(parallel,
         || {
-            rayon::join(
+            maybe_join(parallel,
                 || run(ekg_channel, 2.0, |c, x| ekg_features(c, x, options)),
                 || {
                     run(capture.channel(Role::Bvp), 3.0, |c, x| {
@@ -114,9 +117,9 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
             )
         },
         || {
-            rayon::join(
+            maybe_join(parallel,
                 || {
-                    rayon::join(
+                    maybe_join(parallel,
                         || {
                             run(capture.channel(Role::Gsr), 2.0, |c, x| {
                                 gsr::process(x, c.rate_hz, c.start_s)
@@ -300,5 +303,19 @@ mod tests {
                 && text.contains("'gsr'"),
             "{text}"
         );
+    }
+}
+
+/// Above this many samples in all (about 13 minutes of five channels at 2048 Hz) channels
+/// are conditioned one after another: measured at 60 minutes, five at once peaked near
+/// 850 MB of intermediates (benches/RESULTS.md).
+const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
+
+/// `rayon::join` when `parallel`, else the two calls in order (same results either way).
+fn maybe_join<A: Send, B: Send>(parallel: bool, a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
     }
 }

@@ -97,7 +97,6 @@ fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params:
     if with_material {
         layer.attribute(pxr, prim, "primvars:fatigue:roughness", "float[]", &vertex("Specular roughness after sweat, read by the material's primvar reader."))?;
         layer.attribute(pxr, prim, "primvars:fatigue:clearcoat", "float[]", &vertex("Clearcoat after sweat, read by the material's primvar reader."))?;
-        layer.attribute(pxr, prim, "primvars:fatigue:diffuseColor", "color3f[]", &vertex("Diffuse colour after flushing, read by the material's primvar reader."))?;
     }
     let flush_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:flush")?;
     let sweat_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:sweat")?;
@@ -124,10 +123,8 @@ fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params:
             let clearcoat: Vec<f32> = sweat.iter().map(|s| base_cc + (WET_CLEARCOAT.max(base_cc) - base_cc) * s).collect();
             let rough_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:roughness")?;
             let cc_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:clearcoat")?;
-            let diffuse_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:diffuseColor")?;
             layer.set_time_sample(pxr, &rough_attr, t, Value::FloatArray(&roughness))?;
             layer.set_time_sample(pxr, &cc_attr, t, Value::FloatArray(&clearcoat))?;
-            layer.set_time_sample(pxr, &diffuse_attr, t, Value::Vec3fArray(&color))?;
         }
     }
     Ok(())
@@ -142,7 +139,8 @@ fn author_material(pxr: &Pxr<'_>, layer: &Layer<'_>, surface: &PreviewSurface) -
     let inputs: [(&str, &str, &str, &str); 3] = [
         ("roughness", "fatigue:roughness", "float", "UsdPrimvarReader_float"),
         ("clearcoat", "fatigue:clearcoat", "float", "UsdPrimvarReader_float"),
-        ("diffuseColor", "fatigue:diffuseColor", "color3f", "UsdPrimvarReader_float3"),
+        // The flushed diffuse colour is displayColor itself: written once, read twice.
+        ("diffuseColor", "displayColor", "color3f", "UsdPrimvarReader_float3"),
     ];
     for (input, primvar, value_type, reader_id) in inputs {
         if surface.connected.iter().any(|c| c == input) {

@@ -62,9 +62,10 @@ pub struct AuthorArgs {
     /// Exercise START..END in seconds, overriding the capture's events.
     #[arg(long, value_parser = super::features::parse_span)]
     pub exercise: Option<(f64, f64)>,
-    /// Sample skin primvars every N frames (flush and sweat change over seconds).
-    #[arg(long, default_value_t = 6)]
-    pub skin_step: usize,
+    /// Sample skin primvars every N frames (flush and sweat change over seconds);
+    /// default: twice a second.
+    #[arg(long)]
+    pub skin_step: Option<usize>,
     /// Leave out the internal organs layer.
     #[arg(long)]
     pub no_anatomy: bool,
@@ -126,7 +127,7 @@ pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest,
     };
     r.mocap_offset_s = args.mocap_offset;
     r.read_options.exercise_s = args.exercise;
-    r.skin_step = args.skin_step.max(1);
+    r.skin_step = args.skin_step.map(|s| s.max(1));
     r.anatomy = !args.no_anatomy;
     r.droplets = !args.no_droplets;
     r.markers = args.markers.clone();
