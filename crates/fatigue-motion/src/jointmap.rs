@@ -108,30 +108,7 @@ impl Preset {
     pub fn candidates(self, role: Role) -> &'static [&'static str] {
         use Role::*;
         match self {
-            // CMU has Spine1 as its chest and Neck/Neck1; MotionBuilder adds Spine2.
-            Preset::Cmu | Preset::Mixamo => match role {
-                Hips => &["Hips"],
-                Spine => &["Spine"],
-                Chest => &["Spine2", "Spine1"],
-                Neck => &["Neck1", "Neck"],
-                Head => &["Head"],
-                LeftShoulder => &["LeftShoulder"],
-                LeftUpperArm => &["LeftArm"],
-                LeftForearm => &["LeftForeArm"],
-                LeftHand => &["LeftHand"],
-                RightShoulder => &["RightShoulder"],
-                RightUpperArm => &["RightArm"],
-                RightForearm => &["RightForeArm"],
-                RightHand => &["RightHand"],
-                LeftThigh => &["LeftUpLeg"],
-                LeftShin => &["LeftLeg"],
-                LeftFoot => &["LeftFoot"],
-                LeftToe => &["LeftToeBase", "LeftToe"],
-                RightThigh => &["RightUpLeg"],
-                RightShin => &["RightLeg"],
-                RightFoot => &["RightFoot"],
-                RightToe => &["RightToeBase", "RightToe"],
-            },
+            Preset::Cmu | Preset::Mixamo => motionbuilder_candidates(role),
             Preset::Rigify => match role {
                 Hips => &["spine"],
                 Spine => &["spine_001"],
@@ -178,28 +155,14 @@ impl Preset {
                 RightFoot => &["foot_r"],
                 RightToe => &["ball_r"],
             },
+            // fatigue-rig names its limbs the MotionBuilder way but has its own chest, one
+            // neck joint and only the "ToeBase" spelling.
             Preset::Procedural => match role {
-                Hips => &["Hips"],
-                Spine => &["Spine"],
                 Chest => &["Chest"],
                 Neck => &["Neck"],
-                Head => &["Head"],
-                LeftShoulder => &["LeftShoulder"],
-                LeftUpperArm => &["LeftArm"],
-                LeftForearm => &["LeftForeArm"],
-                LeftHand => &["LeftHand"],
-                RightShoulder => &["RightShoulder"],
-                RightUpperArm => &["RightArm"],
-                RightForearm => &["RightForeArm"],
-                RightHand => &["RightHand"],
-                LeftThigh => &["LeftUpLeg"],
-                LeftShin => &["LeftLeg"],
-                LeftFoot => &["LeftFoot"],
                 LeftToe => &["LeftToeBase"],
-                RightThigh => &["RightUpLeg"],
-                RightShin => &["RightLeg"],
-                RightFoot => &["RightFoot"],
                 RightToe => &["RightToeBase"],
+                _ => motionbuilder_candidates(role),
             },
         }
     }
@@ -248,6 +211,35 @@ impl Preset {
             Preset::Rigify => name.replace('.', "_") == candidate,
             _ => name == candidate,
         }
+    }
+}
+
+/// MotionBuilder / HumanIK joint names, best first, as CMU's BVH conversion and Mixamo use them.
+/// CMU has Spine1 as its chest and Neck/Neck1; MotionBuilder adds Spine2.
+fn motionbuilder_candidates(role: Role) -> &'static [&'static str] {
+    use Role::*;
+    match role {
+        Hips => &["Hips"],
+        Spine => &["Spine"],
+        Chest => &["Spine2", "Spine1"],
+        Neck => &["Neck1", "Neck"],
+        Head => &["Head"],
+        LeftShoulder => &["LeftShoulder"],
+        LeftUpperArm => &["LeftArm"],
+        LeftForearm => &["LeftForeArm"],
+        LeftHand => &["LeftHand"],
+        RightShoulder => &["RightShoulder"],
+        RightUpperArm => &["RightArm"],
+        RightForearm => &["RightForeArm"],
+        RightHand => &["RightHand"],
+        LeftThigh => &["LeftUpLeg"],
+        LeftShin => &["LeftLeg"],
+        LeftFoot => &["LeftFoot"],
+        LeftToe => &["LeftToeBase", "LeftToe"],
+        RightThigh => &["RightUpLeg"],
+        RightShin => &["RightLeg"],
+        RightFoot => &["RightFoot"],
+        RightToe => &["RightToeBase", "RightToe"],
     }
 }
 

@@ -134,18 +134,9 @@ pub fn retarget(
     map: &JointMap,
     options: &RetargetOptions,
 ) -> Result<SkelAnimation, MotionError> {
-    let rest = RestPose::of(target);
-    let bindings = Bindings::resolve(bvh, target, map)?;
-    let take = MocapInTarget::new(
-        bvh,
-        &bindings,
-        &rest,
-        target_up,
-        target_meters_per_unit,
-        options,
-    )?;
+    let (rest, mut bindings, take) =
+        place_take(bvh, target, target_up, target_meters_per_unit, map, options)?;
     let source_rest = bvh.world_transforms_of(&bvh.rest_local_transforms());
-    let mut bindings = bindings;
     bindings.set_elbow_hints(&rest, target_up);
     let solver = FrameSolver {
         offsets: bindings.rest_offsets(&rest, &source_rest, take.placement.axes),
@@ -214,15 +205,31 @@ pub fn mocap_in_target(
     map: &JointMap,
     options: &RetargetOptions,
 ) -> Result<MocapInTarget, MotionError> {
+    place_take(bvh, target, target_up, target_meters_per_unit, map, options)
+        .map(|(_, _, take)| take)
+}
+
+/// What [`retarget`] and [`mocap_in_target`] both start from: the target's rest pose, the
+/// joint map bound to both skeletons, and the take placed in target skeleton space.
+fn place_take(
+    bvh: &Bvh,
+    target: &Skeleton,
+    target_up: UpAxis,
+    target_meters_per_unit: f64,
+    map: &JointMap,
+    options: &RetargetOptions,
+) -> Result<(RestPose, Bindings, MocapInTarget), MotionError> {
+    let rest = RestPose::of(target);
     let bindings = Bindings::resolve(bvh, target, map)?;
-    MocapInTarget::new(
+    let take = MocapInTarget::new(
         bvh,
         &bindings,
-        &RestPose::of(target),
+        &rest,
         target_up,
         target_meters_per_unit,
         options,
-    )
+    )?;
+    Ok((rest, bindings, take))
 }
 
 impl MocapInTarget {

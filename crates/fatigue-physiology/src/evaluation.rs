@@ -4,7 +4,7 @@
 use crate::params::FrameParams;
 use crate::series::median;
 use crate::synth::{synthesize, SynthOptions};
-use fatigue_signals::score::match_beats;
+use fatigue_signals::score::{match_beats, BeatScore};
 use fatigue_signals::{Features, ProcessOptions};
 use serde::Serialize;
 
@@ -80,30 +80,30 @@ pub fn round_trip(
         false_positives: score.false_positives,
         sensitivity: score.sensitivity(),
         positive_predictivity: score.positive_predictivity(),
-        first_errors: score
-            .errors
-            .iter()
-            .take(10)
-            .map(|(t, kind)| (*t, kind.to_string()))
-            .collect(),
+        first_errors: first_errors(&score),
         median_hr_truth_bpm: true_hr,
         median_hr_detected_bpm: ekg.hr_bpm_median,
         true_breaths: truth.breath_onsets_s.len(),
         detected_breaths: resp.breath_onsets_s.len(),
         breath_sensitivity: breaths.sensitivity(),
         breath_positive_predictivity: breaths.positive_predictivity(),
-        first_breath_errors: breaths
-            .errors
-            .iter()
-            .take(10)
-            .map(|(t, kind)| (*t, kind.to_string()))
-            .collect(),
+        first_breath_errors: first_errors(&breaths),
         median_breath_rate_truth_bpm: median(truth.breath_rate_bpm.iter().copied())
             .unwrap_or(f64::NAN),
         median_breath_rate_detected_bpm: resp.rate_bpm_median,
         process_seconds,
     };
     Ok((report, features))
+}
+
+/// The first few misses and false detections of a match, for the report.
+fn first_errors(score: &BeatScore) -> Vec<(f64, String)> {
+    score
+        .errors
+        .iter()
+        .take(10)
+        .map(|(t, kind)| (*t, kind.to_string()))
+        .collect()
 }
 
 /// A named stretch of a session, seconds.

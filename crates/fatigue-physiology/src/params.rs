@@ -56,9 +56,13 @@ impl FrameParams {
     }
     /// Where a parameter came from; `None` for a name that is not a parameter.
     pub fn provenance_of(&self, parameter: &str) -> Option<Provenance> {
-        self.provenance
-            .iter()
-            .find(|(name, _)| name == parameter)
-            .map(|(_, p)| *p)
+        provenance_in(&self.provenance, parameter)
     }
+}
+
+/// The provenance recorded for `parameter` in a (name, provenance) list, if any.
+pub(crate) fn provenance_in(list: &[(String, Provenance)], parameter: &str) -> Option<Provenance> {
+    list.iter()
+        .find(|(name, _)| name == parameter)
+        .map(|(_, p)| *p)
 }

@@ -45,11 +45,7 @@ pub fn sample_uniform(samples: &[f64], start_s: f64, rate_hz: f64, t: f64) -> Op
 
 /// Median of the finite values (mean of the middle two for an even count); `None` when empty.
 pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
-    let mut v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
+    let v = sorted_finite(values)?;
     let mid = v.len() / 2;
     Some(if v.len() % 2 == 1 {
         v[mid]
@@ -60,13 +56,19 @@ pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
 
 /// The q-quantile (0..1, nearest rank on the sorted finite values).
 pub fn percentile(values: impl IntoIterator<Item = f64>, q: f64) -> Option<f64> {
+    let v = sorted_finite(values)?;
+    let rank = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    Some(v[rank])
+}
+
+/// The finite values in ascending order; `None` when there are none.
+fn sorted_finite(values: impl IntoIterator<Item = f64>) -> Option<Vec<f64>> {
     let mut v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
     if v.is_empty() {
         return None;
     }
     v.sort_by(f64::total_cmp);
-    let rank = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
-    Some(v[rank])
+    Some(v)
 }
 
 /// Zero-phase first-order low-pass (a forward then a backward exponential pass) of a series

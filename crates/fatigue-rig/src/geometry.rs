@@ -5,6 +5,29 @@ use std::collections::HashMap;
 
 use glam::{DVec3, Vec3};
 
+/// Call `visit(face)` with the point indices of every usable face of a polygon mesh, in
+/// order. Faces that name points out of range are skipped; the walk stops at the first face
+/// that runs past the index buffer.
+fn for_each_valid_face(
+    point_count: usize,
+    counts: &[i32],
+    indices: &[i32],
+    mut visit: impl FnMut(&[i32]),
+) {
+    let mut start = 0usize;
+    for &count in counts {
+        let end = start + count.max(0) as usize;
+        if end > indices.len() {
+            return;
+        }
+        let face = &indices[start..end];
+        if face.iter().all(|&i| i >= 0 && (i as usize) < point_count) {
+            visit(face);
+        }
+        start = end;
+    }
+}
+
 /// Call `visit(a, b, c)` for every triangle of a fan-triangulated polygon mesh. Faces
 /// that run past the index buffer or name points out of range are skipped.
 pub fn for_each_triangle(
@@ -13,22 +36,11 @@ pub fn for_each_triangle(
     indices: &[i32],
     mut visit: impl FnMut(usize, usize, usize),
 ) {
-    let mut start = 0usize;
-    for &count in counts {
-        let count = count.max(0) as usize;
-        let end = start + count;
-        if end > indices.len() {
-            return;
+    for_each_valid_face(point_count, counts, indices, |face| {
+        for k in 1..face.len().saturating_sub(1) {
+            visit(face[0] as usize, face[k] as usize, face[k + 1] as usize);
         }
-        let face = &indices[start..end];
-        let valid = face.iter().all(|&i| i >= 0 && (i as usize) < point_count);
-        if valid && count >= 3 {
-            for k in 1..count - 1 {
-                visit(face[0] as usize, face[k] as usize, face[k + 1] as usize);
-            }
-        }
-        start = end;
-    }
+    });
 }
 
 /// Area-weighted vertex normals (unit length; zero for isolated points).
@@ -122,24 +134,15 @@ pub fn neighbours(
     welding: &Welding,
 ) -> Vec<Vec<u32>> {
     let mut by_group: Vec<Vec<u32>> = vec![Vec::new(); welding.group_count];
-    let mut start = 0usize;
-    for &count in counts {
-        let count = count.max(0) as usize;
-        let end = start + count;
-        if end > indices.len() {
-            break;
+    for_each_valid_face(points.len(), counts, indices, |face| {
+        let count = face.len();
+        for k in 0..count {
+            let a = face[k] as usize;
+            let b = face[(k + 1) % count] as usize;
+            by_group[welding.group[a] as usize].push(b as u32);
+            by_group[welding.group[b] as usize].push(a as u32);
         }
-        let face = &indices[start..end];
-        if face.iter().all(|&i| i >= 0 && (i as usize) < points.len()) {
-            for k in 0..count {
-                let a = face[k] as usize;
-                let b = face[(k + 1) % count] as usize;
-                by_group[welding.group[a] as usize].push(b as u32);
-                by_group[welding.group[b] as usize].push(a as u32);
-            }
-        }
-        start = end;
-    }
+    });
     for list in &mut by_group {
         list.sort_unstable();
         list.dedup();

@@ -446,22 +446,7 @@ fn sphere(segments: usize, shape: impl Fn(Vec3) -> Vec3) -> OrganMesh {
         counts.push(3);
         indices.extend([at(rings - 1, s), top, at(rings - 1, s + 1)]);
     }
-    let mut mesh = OrganMesh {
-        name: String::new(),
-        points,
-        face_vertex_counts: counts,
-        face_vertex_indices: indices,
-        color: [1.0; 3],
-    };
-    if volume_of(&mesh) < 0.0 {
-        // The shape mirrored space: flip so the faces still point out.
-        let mut start = 0;
-        for &c in &mesh.face_vertex_counts {
-            mesh.face_vertex_indices[start..start + c as usize].reverse();
-            start += c as usize;
-        }
-    }
-    mesh
+    closed_mesh_facing_out(points, counts, indices)
 }
 
 /// A closed torus: `place(angle around the hoop, unit tube offset (x outward, y up))`.
@@ -484,6 +469,12 @@ fn torus(around: usize, tube: usize, place: impl Fn(f32, Vec3) -> Vec3) -> Organ
             indices.extend([at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
         }
     }
+    closed_mesh_facing_out(points, counts, indices)
+}
+
+/// An unnamed closed organ mesh from its faces, wound so they face out: when the shape
+/// mirrored space (its enclosed volume came out negative), every face is flipped.
+fn closed_mesh_facing_out(points: Vec<Vec3>, counts: Vec<i32>, indices: Vec<i32>) -> OrganMesh {
     let mut mesh = OrganMesh {
         name: String::new(),
         points,

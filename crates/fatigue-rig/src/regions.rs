@@ -320,17 +320,16 @@ pub fn find_regions(
         .collect::<Result<Vec<_>, _>>()?;
 
     // Mouth and nostrils: the best face point over all meshes, at the right height.
-    let chin = prepared
-        .iter()
-        .zip(&body)
-        .flat_map(|(p, b)| {
+    let face_points = || {
+        prepared.iter().zip(&body).flat_map(|(p, b)| {
             p.points
                 .iter()
                 .zip(&b.face)
                 .filter(|(_, &w)| w > 0.5)
-                .map(|(q, _)| q.dot(world.up))
+                .map(|(q, _)| *q)
         })
-        .reduce(f32::min);
+    };
+    let chin = face_points().map(|q| q.dot(world.up)).reduce(f32::min);
     let head_height = chin.map(|c| (head.top - c).max(1e-6)).unwrap_or(1.0);
     let feature_apex = |fraction: f32| -> Option<Vec3> {
         let target = chin? + fraction * head_height;
@@ -341,17 +340,7 @@ pub fn find_regions(
                 - 2.0 * (q.dot(world.up) - target).abs()
                 - 2.0 * (q - head.centre).dot(world.left).abs()
         };
-        prepared
-            .iter()
-            .zip(&body)
-            .flat_map(|(p, b)| {
-                p.points
-                    .iter()
-                    .zip(&b.face)
-                    .filter(|(_, &w)| w > 0.5)
-                    .map(|(q, _)| *q)
-            })
-            .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+        face_points().max_by(|a, b| score(*a).total_cmp(&score(*b)))
     };
     let mouth_apex = feature_apex(MOUTH_FRACTION);
     let nostril_apex = feature_apex(NOSTRIL_FRACTION);
@@ -554,38 +543,27 @@ fn trunk_and_face(
     let mut face_source = format!("{source}, front of the head");
 
     // Subsets override the skin or heuristic masks.
-    if let Some((mask, name)) = mask_from_subsets(
-        character,
-        mesh,
-        "chest",
-        config.chest_subset.as_ref(),
-        adjacency,
-        passes,
-    )? {
-        chest = mask;
-        chest_source = name;
-    }
-    if let Some((mask, name)) = mask_from_subsets(
-        character,
-        mesh,
-        "abdomen",
-        config.abdomen_subset.as_ref(),
-        adjacency,
-        passes,
-    )? {
-        abdomen = mask;
-        abdomen_source = name;
-    }
-    if let Some((mask, name)) = mask_from_subsets(
-        character,
-        mesh,
-        "face",
-        config.face_subset.as_ref(),
-        adjacency,
-        passes,
-    )? {
-        face = mask;
-        face_source = name;
+    for (region, configured, mask, mask_source) in [
+        ("chest", &config.chest_subset, &mut chest, &mut chest_source),
+        (
+            "abdomen",
+            &config.abdomen_subset,
+            &mut abdomen,
+            &mut abdomen_source,
+        ),
+        ("face", &config.face_subset, &mut face, &mut face_source),
+    ] {
+        if let Some((subset_mask, name)) = mask_from_subsets(
+            character,
+            mesh,
+            region,
+            configured.as_ref(),
+            adjacency,
+            passes,
+        )? {
+            *mask = subset_mask;
+            *mask_source = name;
+        }
     }
     // Coincident seam points must carry the same weight, or deformation tears them.
     for weights in [&mut chest, &mut abdomen, &mut face] {

@@ -14,7 +14,7 @@ pub use lungs::{breath_shape, ventilation_at};
 pub use skin::{GA_US, GG_US};
 
 use crate::error::PhysiologyError;
-use crate::params::{FrameParams, Provenance};
+use crate::params::{provenance_in, FrameParams, Provenance};
 use crate::profile::Profile;
 use fatigue_signals::Features;
 use serde::{Deserialize, Serialize};
@@ -134,6 +134,16 @@ impl Notes {
             self.warnings.push(format!("{parameter}: {why}"));
         }
     }
+
+    /// Where `parameter` came from, if it has been marked.
+    pub fn provenance_of(&self, parameter: &str) -> Option<Provenance> {
+        provenance_in(&self.provenance, parameter)
+    }
+}
+
+/// A per-frame series at the precision FrameParams stores.
+pub(crate) fn to_f32(values: &[f64]) -> Vec<f32> {
+    values.iter().map(|&x| x as f32).collect()
 }
 
 /// The stretch of the capture taken as resting baseline: everything before exercise starts,
@@ -165,20 +175,15 @@ pub fn compute(
     let lungs = lungs::compute(features, profile, &exertion, &frames, &mut notes)?;
     let skin = skin::compute(features, &frames, &mut notes)?;
     let face = face::compute(&lungs, &frames);
-    notes.mark("mouth_open", face_provenance(&notes), None);
-    notes.mark("nostril_flare", face_provenance(&notes), None);
-    let exertion_provenance = notes
-        .provenance
-        .iter()
-        .find(|(n, _)| n == "heart_rate_bpm")
-        .map(|(_, p)| *p);
-    notes.mark(
-        "exertion",
-        exertion_provenance.unwrap_or(Provenance::Estimated),
-        None,
-    );
+    // The face follows the breathing, and exertion the heart rate: each inherits the provenance
+    // of what drives it.
+    let inherited = |source: &str| notes.provenance_of(source).unwrap_or(Provenance::Estimated);
+    let (face_provenance, exertion_provenance) =
+        (inherited("lung_volume_l"), inherited("heart_rate_bpm"));
+    notes.mark("mouth_open", face_provenance, None);
+    notes.mark("nostril_flare", face_provenance, None);
+    notes.mark("exertion", exertion_provenance, None);
 
-    let to_f32 = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
     Ok(FrameParams {
         fps: options.fps,
         start_s: options.start_s,
@@ -199,14 +204,4 @@ pub fn compute(
         provenance: notes.provenance,
         warnings: notes.warnings,
     })
-}
-
-/// The face follows the breathing, so it inherits the lungs' provenance.
-fn face_provenance(notes: &Notes) -> Provenance {
-    notes
-        .provenance
-        .iter()
-        .find(|(name, _)| name == "lung_volume_l")
-        .map(|(_, p)| *p)
-        .unwrap_or(Provenance::Estimated)
 }

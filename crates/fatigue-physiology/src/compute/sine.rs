@@ -6,7 +6,7 @@
 
 use super::heart::{END_DIASTOLIC_VOLUME_ML, STROKE_VOLUME_ML};
 use super::lungs::{LungFrames, RESTING_RESP_RATE_BPM};
-use super::{face, Frames};
+use super::{face, to_f32, Frames};
 use crate::params::{FrameParams, Provenance};
 use crate::profile::Profile;
 use fatigue_signals::Features;
@@ -81,14 +81,13 @@ pub(crate) fn compute(features: &Features, profile: &Profile, frames: &Frames) -
         })
         .collect();
 
-    let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
     let constant = |x: f64| vec![x as f32; n];
     FrameParams {
         fps: frames.fps,
         start_s: frames.start_s,
-        lung_volume_l: f32s(&breathing.volume_l),
+        lung_volume_l: to_f32(&breathing.volume_l),
         lung_rest_volume_l: lungs.frc_l as f32,
-        heart_volume_ml: f32s(&heart_volume_ml),
+        heart_volume_ml: to_f32(&heart_volume_ml),
         heart_rest_volume_ml: END_DIASTOLIC_VOLUME_ML as f32,
         heart_rate_bpm: constant(heart_rate),
         resp_rate_bpm: constant(resp_rate),
@@ -96,8 +95,8 @@ pub(crate) fn compute(features: &Features, profile: &Profile, frames: &Frames) -
         sweat: constant(0.0),
         active_glands: constant(0.0),
         skin_temp_c: constant(BASELINE_SKIN_TEMP_C),
-        mouth_open: f32s(&face.mouth_open),
-        nostril_flare: f32s(&face.nostril_flare),
+        mouth_open: to_f32(&face.mouth_open),
+        nostril_flare: to_f32(&face.nostril_flare),
         exertion: constant(0.0),
         tidal_volume_l: constant(lungs.vt_l),
         provenance: PARAMETERS

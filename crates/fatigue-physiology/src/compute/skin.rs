@@ -93,7 +93,16 @@ pub(crate) fn compute(
 ) -> Result<SkinFrames, PhysiologyError> {
     let grid = Grid::around(frames);
     let (rest_from, rest_to) = rest_window(features);
-    let in_rest = |t: f64| t >= rest_from && t < rest_to;
+    // The resting level of a series: the median of its samples inside the rest window.
+    let rest_median = |times: &[f64], values: &[f64]| {
+        median(
+            times
+                .iter()
+                .zip(values)
+                .filter(|(t, _)| **t >= rest_from && **t < rest_to)
+                .map(|(_, v)| *v),
+        )
+    };
 
     // Skin temperature on the grid.
     let temp = match &features.temp {
@@ -112,14 +121,7 @@ pub(crate) fn compute(
                         .unwrap_or(NEUTRAL_SKIN_TEMP_C)
                 })
                 .collect();
-            let resting = median(
-                grid.times
-                    .iter()
-                    .zip(&on_grid)
-                    .filter(|(t, _)| in_rest(**t))
-                    .map(|(_, v)| *v),
-            )
-            .unwrap_or(temp.baseline_c);
+            let resting = rest_median(&grid.times, &on_grid).unwrap_or(temp.baseline_c);
             notes.mark("skin_temp_c", Provenance::Measured, None);
             Some((on_grid, resting))
         }
@@ -142,15 +144,9 @@ pub(crate) fn compute(
             let n = bvp.amplitude.len().min(bvp.pulse_peaks_s.len());
             let amplitude = running_median(&bvp.amplitude[..n], 2);
             let times = &bvp.pulse_peaks_s[..n];
-            let resting = median(
-                times
-                    .iter()
-                    .zip(&amplitude)
-                    .filter(|(t, _)| in_rest(**t))
-                    .map(|(_, a)| *a),
-            )
-            .or_else(|| median(amplitude.iter().copied()))
-            .unwrap_or(1.0);
+            let resting = rest_median(times, &amplitude)
+                .or_else(|| median(amplitude.iter().copied()))
+                .unwrap_or(1.0);
             let on_grid: Vec<f64> = grid
                 .times
                 .iter()
@@ -214,15 +210,9 @@ pub(crate) fn compute(
                 .iter()
                 .map(|&t| at(tonic_series, t).unwrap_or(0.0))
                 .collect();
-            let resting = median(
-                grid.times
-                    .iter()
-                    .zip(&tonic)
-                    .filter(|(t, _)| in_rest(**t))
-                    .map(|(_, g)| *g),
-            )
-            .unwrap_or(tonic[0])
-            .max(MIN_REST_CONDUCTANCE_US);
+            let resting = rest_median(&grid.times, &tonic)
+                .unwrap_or(tonic[0])
+                .max(MIN_REST_CONDUCTANCE_US);
             // Price and Thomas 1957: G = Ga + Gg N.
             let glands: Vec<f64> = conductance
                 .iter()

@@ -88,8 +88,7 @@ pub(crate) fn belt(
                 .map(|(b, phase)| b.tidal_l * breath_shape(phase))
                 .unwrap_or(0.0);
             let drift = 0.15 * (tau * 0.005 * t + drift_phase).sin();
-            let exercising = t >= protocol.exercise_start_s && t < protocol.exercise_end_s;
-            let motion = if exercising {
+            let motion = if protocol.is_exercising(t) {
                 0.08 * options.noise * (tau * protocol.cadence_hz * t).sin()
             } else {
                 0.0

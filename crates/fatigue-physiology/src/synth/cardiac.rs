@@ -17,6 +17,14 @@ pub(crate) struct Beat {
     pub exertion: f64,
 }
 
+impl Beat {
+    /// How much the beat's slower events (P and T waves, the pulse wave) stretch in time:
+    /// sqrt(RR), as McSharry et al. (2003) scale them, with RR held to 0.25-2 s.
+    fn timing_stretch(&self) -> f64 {
+        self.rr_s.clamp(0.25, 2.0).sqrt()
+    }
+}
+
 /// Respiratory sinus arrhythmia at rest: RR swings by this fraction with each breath.
 const RSA_DEPTH: f64 = 0.04;
 /// Slower, random RR variability (AR(1) process), fraction of RR and its step memory.
@@ -75,7 +83,7 @@ struct Wave {
 /// The P, Q, R, S and T waves of a beat, after McSharry et al. (2003, IEEE TBME 50: 289),
 /// who build the EKG from Gaussians and stretch the P and T timings by sqrt(RR).
 fn waves(beat: &Beat) -> [Wave; 5] {
-    let stretch = beat.rr_s.clamp(0.25, 2.0).sqrt();
+    let stretch = beat.timing_stretch();
     let r = beat.r_amplitude_uv;
     [
         Wave {
@@ -208,7 +216,7 @@ pub(crate) fn bvp(
         let vaso = drivers.at(&drivers.vasodilation, beat.time_s);
         // Pulse arrival time shortens as blood pressure rises with exertion.
         let foot = beat.time_s + 0.22 - 0.06 * beat.exertion;
-        let s = beat.rr_s.clamp(0.25, 2.0).sqrt();
+        let s = beat.timing_stretch();
         let a = amplitude_at(vaso);
         add_gaussian(&mut signal, rate, foot + 0.15 * s, a, 0.055 * s);
         add_gaussian(&mut signal, rate, foot + 0.38 * s, 0.35 * a, 0.08 * s);

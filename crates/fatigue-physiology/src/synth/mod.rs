@@ -135,20 +135,8 @@ impl SynthOptions {
 
     /// The same options with every number forced into its valid range.
     fn clamped(&self) -> SynthOptions {
-        let span = |x: f64| {
-            if x.is_finite() {
-                x.clamp(0.0, 4.0 * 3600.0)
-            } else {
-                0.0
-            }
-        };
-        let unit = |x: f64| {
-            if x.is_finite() {
-                x.clamp(0.0, 1.0)
-            } else {
-                0.0
-            }
-        };
+        let span = |x: f64| clamp_or(x, 0.0, 4.0 * 3600.0, 0.0);
+        let unit = |x: f64| clamp_or(x, 0.0, 1.0, 0.0);
         let mut o = self.clone();
         o.idle_s = span(o.idle_s);
         o.duration_s = span(o.duration_s);
@@ -158,12 +146,17 @@ impl SynthOptions {
         }
         o.intensity = unit(o.intensity);
         o.noise = unit(o.noise);
-        o.rate_hz = if o.rate_hz.is_finite() {
-            o.rate_hz.clamp(250.0, 20_000.0)
-        } else {
-            2048.0
-        };
+        o.rate_hz = clamp_or(o.rate_hz, 250.0, 20_000.0, 2048.0);
         o
+    }
+}
+
+/// `x` held to `lo..=hi`, or `fallback` when it is not a number at all.
+fn clamp_or(x: f64, lo: f64, hi: f64, fallback: f64) -> f64 {
+    if x.is_finite() {
+        x.clamp(lo, hi)
+    } else {
+        fallback
     }
 }
 
@@ -240,6 +233,13 @@ pub(crate) struct Protocol {
     pub cadence_hz: f64,
 }
 
+impl Protocol {
+    /// Whether the exercise is under way at `t`.
+    pub fn is_exercising(&self, t: f64) -> bool {
+        t >= self.exercise_start_s && t < self.exercise_end_s
+    }
+}
+
 /// One exact step of a first-order system towards `target` with time constant `tau`.
 fn relax(value: f64, target: f64, tau: f64, dt: f64) -> f64 {
     target + (value - target) * (-dt / tau).exp()
@@ -262,8 +262,11 @@ fn drivers(options: &SynthOptions, protocol: &Protocol) -> Drivers {
     };
     for i in 0..n {
         let t = i as f64 * dt;
-        let exercising = t >= protocol.exercise_start_s && t < protocol.exercise_end_s;
-        let load = if exercising { effort } else { 0.0 };
+        let load = if protocol.is_exercising(t) {
+            effort
+        } else {
+            0.0
+        };
         // HR kinetics, first order (MODEL.md: on about 56 s, off about 50 s, slower when unfit).
         let hr_target = rest_hr + load * (max_hr - rest_hr);
         let hr_tau = if hr_target > hr {
@@ -369,33 +372,19 @@ pub fn synthesize(options: &SynthOptions) -> (Capture, Truth) {
         resp_rate.push(r);
         tidal.push(v);
     }
+    // Beats and breaths are generated a little past the end; the truth keeps those recorded.
+    let recorded_beats = || beats.iter().filter(|b| b.time_s < total_s);
+    let recorded_breaths = || breaths.iter().filter(|b| b.onset_s < total_s);
     let truth = Truth {
         seed: options.seed,
         exercise_start_s: protocol.exercise_start_s,
         exercise_end_s: protocol.exercise_end_s,
         mocap_start_s,
         sweat_onset_s: gsr.sweat_onset_s,
-        // Beats and breaths are generated a little past the end; the truth keeps those recorded.
-        r_peaks_s: beats
-            .iter()
-            .filter(|b| b.time_s < total_s)
-            .map(|b| b.time_s)
-            .collect(),
-        qrs_amplitude_uv: beats
-            .iter()
-            .filter(|b| b.time_s < total_s)
-            .map(|b| b.r_amplitude_uv)
-            .collect(),
-        breath_onsets_s: breaths
-            .iter()
-            .filter(|b| b.onset_s < total_s)
-            .map(|b| b.onset_s)
-            .collect(),
-        breath_rate_bpm: breaths
-            .iter()
-            .filter(|b| b.onset_s < total_s)
-            .map(|b| 60.0 / b.period_s)
-            .collect(),
+        r_peaks_s: recorded_beats().map(|b| b.time_s).collect(),
+        qrs_amplitude_uv: recorded_beats().map(|b| b.r_amplitude_uv).collect(),
+        breath_onsets_s: recorded_breaths().map(|b| b.onset_s).collect(),
+        breath_rate_bpm: recorded_breaths().map(|b| 60.0 / b.period_s).collect(),
         scr_onsets_s: gsr.scr_onsets_s,
         curves: TruthCurves {
             rate_hz: CONTROL_HZ / TRUTH_DECIMATION as f64,
