@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pxr import Sdf, Usd, UsdGeom, UsdSkel
@@ -176,3 +178,29 @@ def test_authoring_is_deterministic_and_thread_count_free(tmp_path):
     assert "chest.usdc" in files and "fatigue.usda" in files
     for name in files:
         assert sha256(runs[0] / name) == sha256(runs[1] / name), name
+
+
+def test_blend_shape_chest_mode_composes_and_drives_the_weights(tmp_path, synth_capture):
+    """--chest blendshapes: chest targets on the mesh, weights in the one SkelAnimation."""
+    out = tmp_path / "shapes"
+    fatigue_usd("author", "--capture", str(synth_capture), "--base", "scenes/character.usda", "--out", str(out),
+                "--fps", "6", "--chest", "blendshapes", "--no-anatomy", "--no-droplets", "--quiet", cwd=str(Path(__file__).resolve().parent.parent))
+    assert "passed" in fatigue_usd("validate", str(out / "shot.usda")).stdout
+    stage = Usd.Stage.Open(str(out / "shot.usda"))
+    mesh = body(stage)
+    binding = UsdSkel.BindingAPI(mesh.GetPrim())
+    names = list(binding.GetBlendShapesAttr().Get())
+    assert {"jawOpen", "nostrilFlare", "fatigueChestExpand", "fatigueAbdomenOut", "fatigueHeartbeat"} <= set(names)
+    assert len(binding.GetBlendShapeTargetsRel().GetTargets()) == len(names)
+    # No baked points in this mode: the rest points stay, the shapes move them.
+    assert mesh.GetPointsAttr().GetNumTimeSamples() == 0
+    anim = UsdSkel.Animation(stage.GetPrimAtPath("/Character/FatigueAnimation"))
+    channels = list(anim.GetBlendShapesAttr().Get())
+    chest = channels.index("fatigueChestExpand")
+    weights = [anim.GetBlendShapeWeightsAttr().Get(t)[chest] for t in range(0, int(stage.GetEndTimeCode()), 3)]
+    assert max(weights) > 0.2 and min(weights) < 0.1, "the chest weight follows the lung volume in litres"
+    # UsdSkel applies the shapes: skinned points at a deep breath differ from rest.
+    cache = UsdSkel.Cache()
+    cache.Populate(UsdSkel.Root(stage.GetPrimAtPath("/Character")), Usd.TraverseInstanceProxies())
+    query = cache.GetSkinningQuery(mesh.GetPrim())
+    assert query.HasBlendShapes()

@@ -429,7 +429,15 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     }
 
     // Root and shot.
-    let order: Vec<String> = layers::LAYER_ORDER.iter().filter(|l| sublayers.iter().any(|s| s == *l)).map(|s| s.to_string()).collect();
+    let mut order: Vec<String> = layers::LAYER_ORDER.iter().filter(|l| sublayers.iter().any(|s| s == *l)).map(|s| s.to_string()).collect();
+    if request.chest == ChestMode::BlendShapes {
+        // Its complete blend-shape lists (face channels included) must win over the face
+        // layer's face-only ones: USD arrays do not merge across layers.
+        if let (Some(chest), Some(face)) = (order.iter().position(|l| l == "chest.usdc"), order.iter().position(|l| l == "face.usda")) {
+            let layer = order.remove(chest);
+            order.insert(face, layer);
+        }
+    }
     let provenance = serde_json::json!({
         "inputs": {
             "capture": capture_record(&request.capture),
