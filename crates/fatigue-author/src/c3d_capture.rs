@@ -12,8 +12,14 @@ use fatigue_signals::{Capture, Channel, Role};
 pub fn capture_from_c3d(c3d: &C3d) -> Result<Capture, String> {
     let mut channels = Vec::new();
     for (k, label) in c3d.analog_labels.iter().enumerate() {
-        let Some(role) = role_from_label(label) else { continue };
-        let unit = c3d.analog_units.get(k).map(|u| u.trim().to_string()).unwrap_or_default();
+        let Some(role) = role_from_label(label) else {
+            continue;
+        };
+        let unit = c3d
+            .analog_units
+            .get(k)
+            .map(|u| u.trim().to_string())
+            .unwrap_or_default();
         // EKG to microvolts; everything else as recorded (volts for TTL, uS for GSR).
         let scale = match (role, unit.to_lowercase().as_str()) {
             (Role::Ekg, "v") => 1e6,
@@ -23,7 +29,13 @@ pub fn capture_from_c3d(c3d: &C3d) -> Result<Capture, String> {
         };
         let samples: Vec<f64> = c3d.analog[k]
             .iter()
-            .map(|&v| if scale.is_nan() { (v as f64 - 32.0) * 5.0 / 9.0 } else { v as f64 * scale })
+            .map(|&v| {
+                if scale.is_nan() {
+                    (v as f64 - 32.0) * 5.0 / 9.0
+                } else {
+                    v as f64 * scale
+                }
+            })
             .collect();
         let canonical = match role {
             Role::Ekg => "uV",
@@ -32,9 +44,19 @@ pub fn capture_from_c3d(c3d: &C3d) -> Result<Capture, String> {
             Role::Ttl => "V",
             _ => "au",
         };
-        channels.push(Channel { name: label.clone(), role, unit: canonical.into(), rate_hz: c3d.analog_rate, start_s: 0.0, samples });
+        channels.push(Channel {
+            name: label.clone(),
+            role,
+            unit: canonical.into(),
+            rate_hz: c3d.analog_rate,
+            start_s: 0.0,
+            samples,
+        });
     }
-    if !channels.iter().any(|c| c.role != Role::Other && c.role != Role::Ttl) {
+    if !channels
+        .iter()
+        .any(|c| c.role != Role::Other && c.role != Role::Ttl)
+    {
         return Err(format!(
             "{}: no biosignal among the C3D's {} analog channels (labels: {}); name them EKG, BVP, GSR, Resp, Temp or TTL",
             c3d.source.display(),
@@ -42,5 +64,10 @@ pub fn capture_from_c3d(c3d: &C3d) -> Result<Capture, String> {
             c3d.analog_labels.iter().take(12).cloned().collect::<Vec<_>>().join(", ")
         ));
     }
-    Ok(Capture { source: c3d.source.clone(), format: "c3d".into(), channels, events: Vec::new() })
+    Ok(Capture {
+        source: c3d.source.clone(),
+        format: "c3d".into(),
+        channels,
+        events: Vec::new(),
+    })
 }

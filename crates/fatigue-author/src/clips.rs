@@ -32,7 +32,12 @@ pub struct ClipPlan {
 
 impl ClipPlan {
     pub fn monolithic(frame_count: usize) -> Self {
-        ClipPlan { chunk_frames: 0, frame_count, only_frames: None, write_layers: true }
+        ClipPlan {
+            chunk_frames: 0,
+            frame_count,
+            only_frames: None,
+            write_layers: true,
+        }
     }
 
     pub fn chunked(&self) -> bool {
@@ -43,11 +48,16 @@ impl ClipPlan {
         if !self.chunked() {
             return std::iter::once(0..self.frame_count).collect();
         }
-        (0..self.frame_count).step_by(self.chunk_frames).map(|s| s..(s + self.chunk_frames).min(self.frame_count)).collect()
+        (0..self.frame_count)
+            .step_by(self.chunk_frames)
+            .map(|s| s..(s + self.chunk_frames).min(self.frame_count))
+            .collect()
     }
 
     fn wants_chunk(&self, chunk: &Range<usize>) -> bool {
-        self.only_frames.as_ref().is_none_or(|only| only.contains(&chunk.start))
+        self.only_frames
+            .as_ref()
+            .is_none_or(|only| only.contains(&chunk.start))
     }
 }
 
@@ -105,11 +115,21 @@ pub fn write_heavy_layer(
         // Clips give values only to attributes that exist in composition: declare them
         // here too (specs without values, which would otherwise beat the clips).
         write_samples(&layer, 0..0)?;
-        let assets: Vec<String> = (0..chunks.len()).map(|k| format!("./{}", chunk_name(name, k))).collect();
+        let assets: Vec<String> = (0..chunks.len())
+            .map(|k| format!("./{}", chunk_name(name, k)))
+            .collect();
         let starts: Vec<f64> = chunks.iter().map(|c| c.start as f64).collect();
         for prim in animated_prims {
             layer.over(pxr, prim)?;
-            layer.set_value_clips(pxr, prim, &format!("fatigue_{name}"), &assets, &starts, basics.end_time_code(), &format!("./{}", manifest_name(name)))?;
+            layer.set_value_clips(
+                pxr,
+                prim,
+                &format!("fatigue_{name}"),
+                &assets,
+                &starts,
+                basics.end_time_code(),
+                &format!("./{}", manifest_name(name)),
+            )?;
         }
         layer.save()?;
     }
@@ -130,8 +150,12 @@ pub fn bracketing(sparse: &[usize], frames: &Range<usize>) -> Vec<usize> {
     if frames.is_empty() || sparse.is_empty() {
         return Vec::new();
     }
-    let first = sparse.partition_point(|&f| f <= frames.start).saturating_sub(1);
-    let last = sparse.partition_point(|&f| f < frames.end).min(sparse.len() - 1);
+    let first = sparse
+        .partition_point(|&f| f <= frames.start)
+        .saturating_sub(1);
+    let last = sparse
+        .partition_point(|&f| f < frames.end)
+        .min(sparse.len() - 1);
     sparse[first..=last].to_vec()
 }
 
@@ -141,7 +165,12 @@ mod tests {
 
     #[test]
     fn chunks_cover_the_take_once() {
-        let plan = ClipPlan { chunk_frames: 10, frame_count: 25, only_frames: None, write_layers: true };
+        let plan = ClipPlan {
+            chunk_frames: 10,
+            frame_count: 25,
+            only_frames: None,
+            write_layers: true,
+        };
         assert_eq!(plan.chunks(), vec![0..10, 10..20, 20..25]);
         assert!(!ClipPlan::monolithic(25).chunked());
     }
@@ -150,7 +179,10 @@ mod tests {
     fn chunks_overlap_by_the_sample_past_their_end() {
         assert_eq!(dense_frames(&(10..20), 25), 10..21);
         assert_eq!(dense_frames(&(20..25), 25), 20..25);
-        assert_eq!(bracketing(&[0, 6, 12, 18, 24], &(10..20)), vec![6, 12, 18, 24]);
+        assert_eq!(
+            bracketing(&[0, 6, 12, 18, 24], &(10..20)),
+            vec![6, 12, 18, 24]
+        );
         assert_eq!(bracketing(&[0, 6, 12, 18, 24], &(0..6)), vec![0, 6]);
         assert_eq!(bracketing(&[0, 6, 12], &(0..0)), Vec::<usize>::new());
     }

@@ -37,4 +37,3 @@ impl From<crate::output::OutputError> for AuthorError {
         AuthorError::Input(e.to_string())
     }
 }
-

@@ -17,11 +17,17 @@ pub enum OutputError {
     #[error("{path}: {message}")]
     Refused { path: PathBuf, message: String },
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
-    move |source| OutputError::Io { path: path.to_path_buf(), source }
+    move |source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 pub struct StagedOutput {
@@ -34,9 +40,16 @@ pub struct StagedOutput {
 impl StagedOutput {
     /// Prepare to write into `out`. `protected` are files that must never be overwritten
     /// (the base asset and anything it pulls in): naming one of them is refused up front.
-    pub fn prepare(out: &Path, protected: &[PathBuf], planned_files: &[&str]) -> Result<Self, OutputError> {
+    pub fn prepare(
+        out: &Path,
+        protected: &[PathBuf],
+        planned_files: &[&str],
+    ) -> Result<Self, OutputError> {
         if out.exists() && !out.is_dir() {
-            return Err(OutputError::Refused { path: out.to_path_buf(), message: "--out must be a folder, and this is a file".into() });
+            return Err(OutputError::Refused {
+                path: out.to_path_buf(),
+                message: "--out must be a folder, and this is a file".into(),
+            });
         }
         let out_abs = absolute(out);
         for name in planned_files {
@@ -45,19 +58,39 @@ impl StagedOutput {
                 if same_file(&target, p) {
                     return Err(OutputError::Refused {
                         path: target.clone(),
-                        message: format!("writing here would overwrite the base asset {}; choose another --out", p.display()),
+                        message: format!(
+                            "writing here would overwrite the base asset {}; choose another --out",
+                            p.display()
+                        ),
                     });
                 }
             }
         }
-        let parent = out_abs.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+        let parent = out_abs
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
-        let name = out_abs.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+        let name = out_abs
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&staging);
-        std::fs::create_dir_all(&staging).map_err(|source| OutputError::Io { path: out.to_path_buf(), source })?;
-        LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).push(staging.clone());
-        Ok(StagedOutput { out: out_abs, staging, files: Vec::new(), committed: false })
+        std::fs::create_dir_all(&staging).map_err(|source| OutputError::Io {
+            path: out.to_path_buf(),
+            source,
+        })?;
+        LIVE_STAGING
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(staging.clone());
+        Ok(StagedOutput {
+            out: out_abs,
+            staging,
+            files: Vec::new(),
+            committed: false,
+        })
     }
 
     /// Where to write `name` now (inside staging). Records it for `commit`.
@@ -101,21 +134,31 @@ impl StagedOutput {
 impl Drop for StagedOutput {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.staging);
-        LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != &self.staging);
+        LIVE_STAGING
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .retain(|p| p != &self.staging);
         let _ = self.committed;
     }
 }
 
 /// Remove every live staging folder (called from the interrupt handler).
 pub fn remove_all_staging() {
-    let dirs = LIVE_STAGING.lock().unwrap_or_else(|e| e.into_inner()).clone();
+    let dirs = LIVE_STAGING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .clone();
     for d in dirs {
         let _ = std::fs::remove_dir_all(d);
     }
 }
 
 pub fn absolute(p: &Path) -> PathBuf {
-    let joined = if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().unwrap_or_default().join(p) };
+    let joined = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(p)
+    };
     normalize(&joined)
 }
 
@@ -149,9 +192,17 @@ pub fn relative_asset_path(target: &Path, from: &Path) -> String {
     let (tc, fc): (Vec<_>, Vec<_>) = (t.components().collect(), f.components().collect());
     let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
     let mut parts: Vec<String> = std::iter::repeat_n("..".to_string(), fc.len() - common).collect();
-    parts.extend(tc[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    parts.extend(
+        tc[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
     let rel = parts.join("/");
-    if rel.starts_with("..") { rel } else { format!("./{rel}") }
+    if rel.starts_with("..") {
+        rel
+    } else {
+        format!("./{rel}")
+    }
 }
 
 /// One row per layer for the summary: a layer's clip chunks and manifest are counted
@@ -160,9 +211,16 @@ pub fn summarize_files(written: &[PathBuf], out: &Path) -> Vec<(String, u64)> {
     let mut rows: Vec<(String, u64, usize)> = Vec::new();
     for path in written {
         let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-        let relative = path.strip_prefix(absolute(out)).unwrap_or(path).to_string_lossy().replace('\\', "/");
+        let relative = path
+            .strip_prefix(absolute(out))
+            .unwrap_or(path)
+            .to_string_lossy()
+            .replace('\\', "/");
         let (key, is_clip) = match relative.strip_prefix("clips/") {
-            Some(clip) => (format!("{}.usdc", clip.split('.').next().unwrap_or(clip)), !clip.ends_with(".manifest.usda")),
+            Some(clip) => (
+                format!("{}.usdc", clip.split('.').next().unwrap_or(clip)),
+                !clip.ends_with(".manifest.usda"),
+            ),
             None => (relative.clone(), false),
         };
         match rows.iter_mut().find(|(k, _, _)| *k == key) {
@@ -173,7 +231,18 @@ pub fn summarize_files(written: &[PathBuf], out: &Path) -> Vec<(String, u64)> {
             None => rows.push((key, size, usize::from(is_clip))),
         }
     }
-    rows.into_iter().map(|(k, size, clips)| (if clips > 0 { format!("{k} + {clips} clips") } else { k }, size)).collect()
+    rows.into_iter()
+        .map(|(k, size, clips)| {
+            (
+                if clips > 0 {
+                    format!("{k} + {clips} clips")
+                } else {
+                    k
+                },
+                size,
+            )
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -182,8 +251,14 @@ mod tests {
 
     #[test]
     fn relative_paths_climb_and_descend() {
-        assert_eq!(relative_asset_path(Path::new("/a/b/char.usda"), Path::new("/a/out/shot")), "../../b/char.usda");
-        assert_eq!(relative_asset_path(Path::new("/a/out/x.usda"), Path::new("/a/out")), "./x.usda");
+        assert_eq!(
+            relative_asset_path(Path::new("/a/b/char.usda"), Path::new("/a/out/shot")),
+            "../../b/char.usda"
+        );
+        assert_eq!(
+            relative_asset_path(Path::new("/a/out/x.usda"), Path::new("/a/out")),
+            "./x.usda"
+        );
     }
 
     #[test]
@@ -195,7 +270,11 @@ mod tests {
             std::fs::write(staged.path("a.usda"), "x").unwrap();
             assert!(!out.exists());
         }
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "staging must be gone after a drop");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "staging must be gone after a drop"
+        );
         let mut staged = StagedOutput::prepare(&out, &[], &["a.usda"]).unwrap();
         std::fs::write(staged.path("a.usda"), "x").unwrap();
         staged.commit().unwrap();
@@ -208,7 +287,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let base = dir.path().join("shot.usda");
         std::fs::write(&base, "#usda 1.0\n").unwrap();
-        let err = StagedOutput::prepare(dir.path(), std::slice::from_ref(&base), &["shot.usda"]).err().unwrap().to_string();
+        let err = StagedOutput::prepare(dir.path(), std::slice::from_ref(&base), &["shot.usda"])
+            .err()
+            .unwrap()
+            .to_string();
         assert!(err.contains("overwrite the base asset"), "{err}");
         assert_eq!(std::fs::read_to_string(&base).unwrap(), "#usda 1.0\n");
     }

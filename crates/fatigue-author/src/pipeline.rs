@@ -39,7 +39,11 @@ pub enum MotionSource {
     /// The base's rest pose (no mocap).
     Rest,
     /// A BVH file retargeted onto the base skeleton.
-    Bvh { path: PathBuf, joint_map: Option<PathBuf>, scale: Option<f64> },
+    Bvh {
+        path: PathBuf,
+        joint_map: Option<PathBuf>,
+        scale: Option<f64>,
+    },
     /// A procedural exercise (for the procedural character).
     Procedural(fatigue_motion::procedural::MotionOptions),
 }
@@ -92,7 +96,10 @@ pub enum RunPart {
 #[derive(Debug, Clone)]
 pub enum CaptureInput {
     File(PathBuf),
-    InMemory { capture: Box<Capture>, label: String },
+    InMemory {
+        capture: Box<Capture>,
+        label: String,
+    },
 }
 
 impl AuthorRequest {
@@ -149,13 +156,20 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
 /// Condition a capture, holding it only as long as that takes.
 pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
     Ok(match input {
-        CaptureInput::File(p) => fatigue_signals::process(&read_capture(p, read)?, &ProcessOptions::default())?,
-        CaptureInput::InMemory { capture, .. } => fatigue_signals::process(capture, &ProcessOptions::default())?,
+        CaptureInput::File(p) => {
+            fatigue_signals::process(&read_capture(p, read)?, &ProcessOptions::default())?
+        }
+        CaptureInput::InMemory { capture, .. } => {
+            fatigue_signals::process(capture, &ProcessOptions::default())?
+        }
     })
 }
 
 /// Read and condition a capture.
-pub fn load_features(input: &CaptureInput, read: &ReadOptions) -> Result<(Capture, Features), AuthorError> {
+pub fn load_features(
+    input: &CaptureInput,
+    read: &ReadOptions,
+) -> Result<(Capture, Features), AuthorError> {
     let capture = match input {
         CaptureInput::File(p) => read_capture(p, read)?,
         CaptureInput::InMemory { capture, .. } => (**capture).clone(),
@@ -165,7 +179,9 @@ pub fn load_features(input: &CaptureInput, read: &ReadOptions) -> Result<(Captur
 }
 
 fn has_extension(path: &Path, ext: &str) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case(ext))
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext))
 }
 
 fn progress_bar(show: bool, len: u64, what: &str) -> ProgressBar {
@@ -173,7 +189,11 @@ fn progress_bar(show: bool, len: u64, what: &str) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(len);
-    bar.set_style(ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} frames {elapsed}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} frames {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
     bar.set_prefix(what.to_string());
     bar
 }
@@ -181,7 +201,11 @@ fn progress_bar(show: bool, len: u64, what: &str) -> ProgressBar {
 fn file_sha256(path: &Path) -> Option<String> {
     let mut hasher = sha2::Sha256::new();
     if path.is_dir() {
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(path).ok()?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(path)
+            .ok()?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .collect();
         entries.sort();
         for e in entries {
             hasher.update(e.file_name()?.to_string_lossy().as_bytes());
@@ -190,7 +214,13 @@ fn file_sha256(path: &Path) -> Option<String> {
     } else {
         hasher.update(std::fs::read(path).ok()?);
     }
-    Some(hasher.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Some(
+        hasher
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect(),
+    )
 }
 
 /// Only the file name goes into metadata: no absolute machine paths in what we write.
@@ -202,31 +232,63 @@ fn input_record(path: &Path) -> serde_json::Value {
 }
 
 /// The animation the shot plays, at `fps`.
-fn build_motion(pxr_character: &Character, source: &MotionSource, fps: Option<f64>) -> Result<Option<SkelAnimation>, AuthorError> {
-    let Some(skeleton) = pxr_character.skeletons.first() else { return Ok(None) };
+fn build_motion(
+    pxr_character: &Character,
+    source: &MotionSource,
+    fps: Option<f64>,
+) -> Result<Option<SkelAnimation>, AuthorError> {
+    let Some(skeleton) = pxr_character.skeletons.first() else {
+        return Ok(None);
+    };
     Ok(Some(match source {
         MotionSource::Rest => motion::rest_pose(skeleton),
         MotionSource::Bvh { path, .. } if has_extension(path, "c3d") => {
             return Err(input_err!("{}: a C3D holds markers, not a skeleton to retarget; give it as --markers (and a BVH of the same take as --mocap)", path.display()));
         }
-        MotionSource::Bvh { path, joint_map, scale } => {
+        MotionSource::Bvh {
+            path,
+            joint_map,
+            scale,
+        } => {
             let bvh = fatigue_motion::bvh::read_bvh(path)?;
             let source_joints: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
-            let target_joints: Vec<&str> = skeleton.joints.iter().map(|j| j.rsplit('/').next().unwrap_or(j)).collect();
+            let target_joints: Vec<&str> = skeleton
+                .joints
+                .iter()
+                .map(|j| j.rsplit('/').next().unwrap_or(j))
+                .collect();
             let map = match joint_map {
                 Some(p) => fatigue_motion::jointmap::JointMap::read_toml(p)?,
                 None => fatigue_motion::jointmap::JointMap::auto(&source_joints, &target_joints)?,
             };
-            let options = fatigue_motion::retarget::RetargetOptions { fps: fps.unwrap_or_else(|| bvh.fps()), start_frame: 0.0, scale: *scale, source_offset_s: 0.0, frame_count: None, ..Default::default() };
-            fatigue_motion::retarget::retarget(&bvh, skeleton, pxr_character.up_axis, pxr_character.meters_per_unit, &map, &options)?
+            let options = fatigue_motion::retarget::RetargetOptions {
+                fps: fps.unwrap_or_else(|| bvh.fps()),
+                start_frame: 0.0,
+                scale: *scale,
+                source_offset_s: 0.0,
+                frame_count: None,
+                ..Default::default()
+            };
+            fatigue_motion::retarget::retarget(
+                &bvh,
+                skeleton,
+                pxr_character.up_axis,
+                pxr_character.meters_per_unit,
+                &map,
+                &options,
+            )?
         }
-        MotionSource::Procedural(options) => fatigue_motion::procedural::generate(skeleton, options),
+        MotionSource::Procedural(options) => {
+            fatigue_motion::procedural::generate(skeleton, options)
+        }
     }))
 }
 
 /// Sweat shows where the skin flushes and over the trunk (forehead, chest, back).
 fn sweat_mask(r: &MeshRegions) -> Vec<f32> {
-    (0..r.chest.len()).map(|v| (r.flush[v] + r.chest[v] + 0.6 * r.abdomen[v]).min(1.0)).collect()
+    (0..r.chest.len())
+        .map(|v| (r.flush[v] + r.chest[v] + 0.6 * r.abdomen[v]).min(1.0))
+        .collect()
 }
 
 /// Skin samples a second: flush and sweat are smoothed over tens of seconds (docs/model.md),
@@ -245,12 +307,23 @@ pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
 }
 
-fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, started: Instant) -> Result<AuthorSummary, AuthorError> {
+fn author_with(
+    pxr: &Pxr<'_>,
+    request: &AuthorRequest,
+    features: &Features,
+    started: Instant,
+) -> Result<AuthorSummary, AuthorError> {
     let character = fatigue_pxr::read_character(pxr, &request.base, None)?;
-    let offset_s = request.mocap_offset_s.or(features.mocap_start_s).unwrap_or(0.0);
+    let offset_s = request
+        .mocap_offset_s
+        .or(features.mocap_start_s)
+        .unwrap_or(0.0);
     let animation = build_motion(&character, &request.motion, request.fps)?;
     let has_mocap = !matches!(request.motion, MotionSource::Rest);
-    let fps = request.fps.or_else(|| animation.as_ref().filter(|_| has_mocap).map(|a| a.fps)).unwrap_or(24.0);
+    let fps = request
+        .fps
+        .or_else(|| animation.as_ref().filter(|_| has_mocap).map(|a| a.fps))
+        .unwrap_or(24.0);
     let capture_frames = ((features.duration_s - offset_s).max(0.0) * fps).floor() as usize;
     let frame_count = match (&animation, has_mocap) {
         (Some(a), true) => a.frame_count().min(capture_frames.max(1)),
@@ -259,10 +332,23 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     if frame_count == 0 {
         return Err(input_err!("{}: the capture is shorter than one frame at {fps} fps (after the mocap offset of {offset_s:.3} s)", capture_label(&request.capture)));
     }
-    let params = fatigue_physiology::compute(features, &request.profile, &ParamOptions { fps, start_s: offset_s, frame_count, model: request.model })?;
+    let params = fatigue_physiology::compute(
+        features,
+        &request.profile,
+        &ParamOptions {
+            fps,
+            start_s: offset_s,
+            frame_count,
+            model: request.model,
+        },
+    )?;
     let regions = find_regions(&character, &RegionConfig::default())?;
     let basics = ShotBasics::new(&character, fps, frame_count);
-    let planned: Vec<&str> = layers::LAYER_ORDER.iter().copied().chain([shot::ROOT_LAYER, shot::SHOT_LAYER]).collect();
+    let planned: Vec<&str> = layers::LAYER_ORDER
+        .iter()
+        .copied()
+        .chain([shot::ROOT_LAYER, shot::SHOT_LAYER])
+        .collect();
     let protected = vec![request.base.clone()];
     let mut staged = StagedOutput::prepare(&request.out, &protected, &planned)?;
     let plan = clip_plan(request, frame_count)?;
@@ -274,7 +360,14 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     // state: FatigueAPI on the root.
     let root_prim = character.root.clone();
     if writes_layers {
-        state::write(pxr, &staged.path("state.usda"), &basics, &root_prim, &params, model_token(request.model))?;
+        state::write(
+            pxr,
+            &staged.path("state.usda"),
+            &basics,
+            &root_prim,
+            &params,
+            model_token(request.model),
+        )?;
     }
     sublayers.push("state.usda".into());
 
@@ -285,7 +378,10 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     if let Some(skel_root) = &skel_root {
         let mut added = Vec::new();
         for (i, (mesh, r)) in character.meshes.iter().zip(&regions).enumerate() {
-            let has_fitting = mesh.blend_shapes.iter().any(|b| face::channel_of(&b.name).is_some());
+            let has_fitting = mesh
+                .blend_shapes
+                .iter()
+                .any(|b| face::channel_of(&b.name).is_some());
             if !has_fitting && mesh.skinning.is_some() {
                 let shapes = face::shapes_from_regions(mesh, r, character.meters_per_unit);
                 if !shapes.is_empty() {
@@ -294,37 +390,94 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
             }
         }
         if writes_layers {
-            face_channels = face::write(pxr, &staged.path("face.usda"), &basics, skel_root, &character.meshes, &added, &params)?;
+            face_channels = face::write(
+                pxr,
+                &staged.path("face.usda"),
+                &basics,
+                skel_root,
+                &character.meshes,
+                &added,
+                &params,
+            )?;
         }
-        face_added = added.iter().map(|a| (a.mesh, a.shapes.iter().map(|s| (s.name.clone(), format!("{}/{}", character.meshes[a.mesh].path, s.name))).collect())).collect();
+        face_added = added
+            .iter()
+            .map(|a| {
+                (
+                    a.mesh,
+                    a.shapes
+                        .iter()
+                        .map(|s| {
+                            (
+                                s.name.clone(),
+                                format!("{}/{}", character.meshes[a.mesh].path, s.name),
+                            )
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
         sublayers.push("face.usda".into());
     } else {
-        warnings.push("the base has no SkelRoot: face weights are not authored (they need UsdSkel)".into());
+        warnings.push(
+            "the base has no SkelRoot: face weights are not authored (they need UsdSkel)".into(),
+        );
     }
 
     // skin: flush and sweat primvars, masks, materials.
     let mut skin_meshes = Vec::new();
     for (mesh_index, (mesh, r)) in character.meshes.iter().zip(&regions).enumerate() {
         // The flush mask in UV space, beside the layers (textures/<mesh>_flush_mask.exr).
-        let flush_texture = match crate::texture::rasterize_uv_mask(mesh, &r.flush, FLUSH_TEXTURE_SIZE) {
-            Some(image) => {
-                let name = format!("textures/flush_mask_{mesh_index}.exr");
-                if writes_layers {
-                    crate::texture::write_exr_mask(&staged.path(&name), &image, FLUSH_TEXTURE_SIZE).map_err(AuthorError::Input)?;
+        let flush_texture =
+            match crate::texture::rasterize_uv_mask(mesh, &r.flush, FLUSH_TEXTURE_SIZE) {
+                Some(image) => {
+                    let name = format!("textures/flush_mask_{mesh_index}.exr");
+                    if writes_layers {
+                        crate::texture::write_exr_mask(
+                            &staged.path(&name),
+                            &image,
+                            FLUSH_TEXTURE_SIZE,
+                        )
+                        .map_err(AuthorError::Input)?;
+                    }
+                    Some(format!("./{name}"))
                 }
-                Some(format!("./{name}"))
-            }
-            None => None,
-        };
+                None => None,
+            };
         let surface = match &mesh.material {
-            Some(m) => fatigue_pxr::read_preview_surfaces(pxr, &request.base, m)?.into_iter().next(),
+            Some(m) => fatigue_pxr::read_preview_surfaces(pxr, &request.base, m)?
+                .into_iter()
+                .next(),
             None => None,
         };
-        let masks: Vec<(&'static str, Vec<f32>)> = r.regions().iter().map(|(n, w, _)| (*n, w.to_vec())).collect();
-        skin_meshes.push(skin::SkinMesh { path: &mesh.path, point_count: mesh.points.len(), masks, flush_mask: r.flush.clone(), sweat_mask: sweat_mask(r), surface, flush_texture });
+        let masks: Vec<(&'static str, Vec<f32>)> = r
+            .regions()
+            .iter()
+            .map(|(n, w, _)| (*n, w.to_vec()))
+            .collect();
+        skin_meshes.push(skin::SkinMesh {
+            path: &mesh.path,
+            point_count: mesh.points.len(),
+            masks,
+            flush_mask: r.flush.clone(),
+            sweat_mask: sweat_mask(r),
+            surface,
+            flush_texture,
+        });
     }
-    let skin_step = request.skin_step.unwrap_or_else(|| (fps / SKIN_SAMPLES_PER_SECOND).round().max(1.0) as usize);
-    skin::write(pxr, &mut staged, "skin.usdc", &basics, &skin_meshes, &params, skin_step, &plan)?;
+    let skin_step = request
+        .skin_step
+        .unwrap_or_else(|| (fps / SKIN_SAMPLES_PER_SECOND).round().max(1.0) as usize);
+    skin::write(
+        pxr,
+        &mut staged,
+        "skin.usdc",
+        &basics,
+        &skin_meshes,
+        &params,
+        skin_step,
+        &plan,
+    )?;
     sublayers.push("skin.usdc".into());
 
     // chest: the organ model's displacement of the rest points.
@@ -334,11 +487,25 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         .zip(&regions)
         .enumerate()
         .filter(|(_, (_, r))| r.chest.iter().chain(&r.abdomen).any(|&w| w > 0.0))
-        .map(|(i, (m, r))| (i, fatigue_rig::chest::ChestModel::fit(m, r, &character, &fatigue_rig::chest::ChestOptions::default())))
+        .map(|(i, (m, r))| {
+            (
+                i,
+                fatigue_rig::chest::ChestModel::fit(
+                    m,
+                    r,
+                    &character,
+                    &fatigue_rig::chest::ChestOptions::default(),
+                ),
+            )
+        })
         .collect();
     let lung_rest = params.lung_rest_volume_l;
     let heart_rest = params.heart_rest_volume_ml;
-    let progress = progress_bar(request.show_progress, (frame_count * chest_models.len().max(1)) as u64, "chest");
+    let progress = progress_bar(
+        request.show_progress,
+        (frame_count * chest_models.len().max(1)) as u64,
+        "chest",
+    );
     match request.chest {
         ChestMode::Points => {
             let tracks: Vec<chest::PointsTrack<'_>> = chest_models
@@ -348,7 +515,13 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                     chest::PointsTrack {
                         mesh_path: character.meshes[*i].path.clone(),
                         point_count: character.meshes[*i].points.len(),
-                        evaluate: Box::new(move |f: usize, out: &mut [Vec3]| model.displacement(params.lung_volume_l[f] - lung_rest, params.heart_volume_ml[f] - heart_rest, out)),
+                        evaluate: Box::new(move |f: usize, out: &mut [Vec3]| {
+                            model.displacement(
+                                params.lung_volume_l[f] - lung_rest,
+                                params.heart_volume_ml[f] - heart_rest,
+                                out,
+                            )
+                        }),
                     }
                 })
                 .collect();
@@ -359,15 +532,37 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
                 "ribFraction": chest_options.rib_fraction,
                 "heartWallFraction": chest_options.heart_wall_fraction,
             });
-            chest::write_points_layer(pxr, &mut staged, "chest.usdc", &basics, "chest", &tracks, Some(rest), &plan, &progress)?;
+            chest::write_points_layer(
+                pxr,
+                &mut staged,
+                "chest.usdc",
+                &basics,
+                "chest",
+                &tracks,
+                Some(rest),
+                &plan,
+                &progress,
+            )?;
         }
         ChestMode::BlendShapes => {
             let Some(skel_root) = &skel_root else {
                 return Err(input_err!("{}: --chest blendshapes needs a skinned character under a SkelRoot; use --chest points", request.base.display()));
             };
-            let shapes = chest::BlendShapeInputs { character: &character, models: &chest_models, face_channels: &face_channels, face_added: &face_added };
+            let shapes = chest::BlendShapeInputs {
+                character: &character,
+                models: &chest_models,
+                face_channels: &face_channels,
+                face_added: &face_added,
+            };
             if writes_layers {
-                chest::write_blend_shapes_layer(pxr, &staged.path("chest.usdc"), &basics, skel_root, &shapes, &params)?;
+                chest::write_blend_shapes_layer(
+                    pxr,
+                    &staged.path("chest.usdc"),
+                    &basics,
+                    skel_root,
+                    &shapes,
+                    &params,
+                )?;
             }
         }
     }
@@ -378,18 +573,46 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     if request.anatomy {
         if let Some((i, _)) = chest_models.first() {
             let mesh = &character.meshes[*i];
-            let anatomy_options = fatigue_rig::organs::AnatomyOptions { rest_lung_volume_l: params.lung_rest_volume_l, rest_heart_volume_ml: params.heart_rest_volume_ml, ..Default::default() };
-            let anatomy_model = fatigue_rig::organs::build_anatomy(mesh, &regions[*i], &character, &anatomy_options)?;
+            let anatomy_options = fatigue_rig::organs::AnatomyOptions {
+                rest_lung_volume_l: params.lung_rest_volume_l,
+                rest_heart_volume_ml: params.heart_rest_volume_ml,
+                ..Default::default()
+            };
+            let anatomy_model = fatigue_rig::organs::build_anatomy(
+                mesh,
+                &regions[*i],
+                &character,
+                &anatomy_options,
+            )?;
             let binding = mesh.skinning.as_ref().and_then(|s| {
                 let skeleton = character.skeletons.iter().find(|k| k.path == s.skeleton)?;
-                let by_name = anatomy_model.bind_joint.as_deref().and_then(|name| skeleton.joints.iter().position(|j| j == name || j.rsplit('/').next() == Some(name)));
+                let by_name = anatomy_model.bind_joint.as_deref().and_then(|name| {
+                    skeleton
+                        .joints
+                        .iter()
+                        .position(|j| j == name || j.rsplit('/').next() == Some(name))
+                });
                 let chest_joint = by_name.or_else(|| chest_joint_index(skeleton))?;
-                Some(anatomy::OrganBinding { skeleton: s.skeleton.clone(), chest_joint: chest_joint as i32, geom_bind_transform: s.geom_bind_transform })
+                Some(anatomy::OrganBinding {
+                    skeleton: s.skeleton.clone(),
+                    chest_joint: chest_joint as i32,
+                    geom_bind_transform: s.geom_bind_transform,
+                })
             });
             let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
             let organs = anatomy::organs_of(&anatomy_model, &params);
             let progress = progress_bar(request.show_progress, frame_count as u64, "anatomy");
-            anatomy::write(pxr, &mut staged, "anatomy.usdc", &basics, &parent, organs, binding.as_ref(), &plan, &progress)?;
+            anatomy::write(
+                pxr,
+                &mut staged,
+                "anatomy.usdc",
+                &basics,
+                &parent,
+                organs,
+                binding.as_ref(),
+                &plan,
+                &progress,
+            )?;
             progress.finish_and_clear();
             sublayers.push("anatomy.usdc".into());
         }
@@ -397,10 +620,28 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
 
     // droplets on the largest skinned mesh's sweat region.
     if request.droplets {
-        if let Some((mesh, r)) = character.meshes.iter().zip(&regions).max_by_key(|(m, _)| m.points.len()) {
+        if let Some((mesh, r)) = character
+            .meshes
+            .iter()
+            .zip(&regions)
+            .max_by_key(|(m, _)| m.points.len())
+        {
             let parent = skel_root.clone().unwrap_or_else(|| character.root.clone());
             let progress = progress_bar(request.show_progress, frame_count as u64, "droplets");
-            droplets::write(pxr, &mut staged, "droplets.usdc", &basics, &parent, mesh, &sweat_mask(r), &params, character.up_axis, &droplets::DropletOptions::default(), &plan, &progress)?;
+            droplets::write(
+                pxr,
+                &mut staged,
+                "droplets.usdc",
+                &basics,
+                &parent,
+                mesh,
+                &sweat_mask(r),
+                &params,
+                character.up_axis,
+                &droplets::DropletOptions::default(),
+                &plan,
+                &progress,
+            )?;
             progress.finish_and_clear();
             sublayers.push("droplets.usdc".into());
         }
@@ -410,9 +651,20 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
     if let (Some(skel_root), Some(animation)) = (&skel_root, &animation) {
         let mut animation = animation.clone();
         truncate_animation(&mut animation, frame_count);
-        let progress = progress_bar(request.show_progress, animation.frame_count() as u64, "motion");
+        let progress = progress_bar(
+            request.show_progress,
+            animation.frame_count() as u64,
+            "motion",
+        );
         if writes_layers {
-            motion::write(pxr, &staged.path("motion.usdc"), &basics, skel_root, &animation, &progress)?;
+            motion::write(
+                pxr,
+                &staged.path("motion.usdc"),
+                &basics,
+                skel_root,
+                &animation,
+                &progress,
+            )?;
         }
         progress.finish_and_clear();
         sublayers.push("motion.usdc".into());
@@ -423,17 +675,31 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         let c3d = fatigue_motion::c3d::read_c3d(markers)?;
         if writes_layers {
             let parent = character.root.clone();
-            layers::markers::write(pxr, &staged.path("markers.usdc"), &basics, &parent, &c3d, character.up_axis)?;
+            layers::markers::write(
+                pxr,
+                &staged.path("markers.usdc"),
+                &basics,
+                &parent,
+                &c3d,
+                character.up_axis,
+            )?;
         }
         sublayers.push("markers.usdc".into());
     }
 
     // Root and shot.
-    let mut order: Vec<String> = layers::LAYER_ORDER.iter().filter(|l| sublayers.iter().any(|s| s == *l)).map(|s| s.to_string()).collect();
+    let mut order: Vec<String> = layers::LAYER_ORDER
+        .iter()
+        .filter(|l| sublayers.iter().any(|s| s == *l))
+        .map(|s| s.to_string())
+        .collect();
     if request.chest == ChestMode::BlendShapes {
         // Its complete blend-shape lists (face channels included) must win over the face
         // layer's face-only ones: USD arrays do not merge across layers.
-        if let (Some(chest), Some(face)) = (order.iter().position(|l| l == "chest.usdc"), order.iter().position(|l| l == "face.usda")) {
+        if let (Some(chest), Some(face)) = (
+            order.iter().position(|l| l == "chest.usdc"),
+            order.iter().position(|l| l == "face.usda"),
+        ) {
             let layer = order.remove(chest);
             order.insert(face, layer);
         }
@@ -456,7 +722,13 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         if plan.chunked() {
             check_chunks_present(&request.out, &plan, &order)?;
         }
-        shot::write_root(pxr, &staged.path(shot::ROOT_LAYER), &basics, &order, provenance)?;
+        shot::write_root(
+            pxr,
+            &staged.path(shot::ROOT_LAYER),
+            &basics,
+            &order,
+            provenance,
+        )?;
         let base_rel = relative_asset_path(&request.base, staged.final_dir());
         shot::write_shot(pxr, &staged.path(shot::SHOT_LAYER), &basics, &base_rel)?;
     }
@@ -471,14 +743,32 @@ fn author_with(pxr: &Pxr<'_>, request: &AuthorRequest, features: &Features, star
         layers,
         seconds: started.elapsed().as_secs_f64(),
         warnings,
-        measured: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured).map(|(n, _)| n.clone()).collect(),
-        estimated: params.provenance.iter().filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated).map(|(n, _)| n.clone()).collect(),
+        measured: params
+            .provenance
+            .iter()
+            .filter(|(_, p)| *p == fatigue_physiology::Provenance::Measured)
+            .map(|(n, _)| n.clone())
+            .collect(),
+        estimated: params
+            .provenance
+            .iter()
+            .filter(|(_, p)| *p == fatigue_physiology::Provenance::Estimated)
+            .map(|(n, _)| n.clone())
+            .collect(),
     })
 }
 
 /// The clip plan for this run, checking `--frames` against the chunk grid.
-fn clip_plan(request: &AuthorRequest, frame_count: usize) -> Result<crate::clips::ClipPlan, AuthorError> {
-    let mut plan = crate::clips::ClipPlan { chunk_frames: request.chunk_frames, frame_count, only_frames: None, write_layers: true };
+fn clip_plan(
+    request: &AuthorRequest,
+    frame_count: usize,
+) -> Result<crate::clips::ClipPlan, AuthorError> {
+    let mut plan = crate::clips::ClipPlan {
+        chunk_frames: request.chunk_frames,
+        frame_count,
+        only_frames: None,
+        write_layers: true,
+    };
     match &request.part {
         RunPart::Whole => {}
         RunPart::Chunks(range) => {
@@ -486,7 +776,10 @@ fn clip_plan(request: &AuthorRequest, frame_count: usize) -> Result<crate::clips
                 return Err(input_err!("--frames needs value clips: the take has {frame_count} frames and --chunk-frames is {} (use a smaller --chunk-frames)", request.chunk_frames));
             }
             let c = request.chunk_frames;
-            if range.start % c != 0 || (range.end % c != 0 && range.end < frame_count) || range.start >= frame_count {
+            if range.start % c != 0
+                || (range.end % c != 0 && range.end < frame_count)
+                || range.start >= frame_count
+            {
                 return Err(input_err!("--frames {}:{} must start on a chunk boundary (a multiple of --chunk-frames {c}) and end on one or at the take's end ({frame_count})", range.start, range.end));
             }
             plan.only_frames = Some(range.clone());
@@ -503,14 +796,27 @@ fn clip_plan(request: &AuthorRequest, frame_count: usize) -> Result<crate::clips
 }
 
 /// `--assemble` ties together chunks earlier runs wrote: every one must be there.
-fn check_chunks_present(out: &Path, plan: &crate::clips::ClipPlan, layers: &[String]) -> Result<(), AuthorError> {
+fn check_chunks_present(
+    out: &Path,
+    plan: &crate::clips::ClipPlan,
+    layers: &[String],
+) -> Result<(), AuthorError> {
     if plan.only_frames.as_ref().is_some_and(|r| r.is_empty()) {
-        for layer in layers.iter().filter(|l| ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(&l.as_str())) {
+        for layer in layers.iter().filter(|l| {
+            ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(&l.as_str())
+        }) {
             let name = layer.trim_end_matches(".usdc");
             for (k, chunk) in plan.chunks().iter().enumerate() {
                 let file = out.join(crate::clips::chunk_name(name, k));
                 if !file.exists() {
-                    return Err(input_err!("{}: missing (frames {}:{}); run `author --frames {}:{}` first", file.display(), chunk.start, chunk.end, chunk.start, chunk.end));
+                    return Err(input_err!(
+                        "{}: missing (frames {}:{}); run `author --frames {}:{}` first",
+                        file.display(),
+                        chunk.start,
+                        chunk.end,
+                        chunk.start,
+                        chunk.end
+                    ));
                 }
             }
         }
@@ -536,7 +842,9 @@ fn motion_record(source: &MotionSource) -> serde_json::Value {
     match source {
         MotionSource::Rest => serde_json::Value::String("rest pose".into()),
         MotionSource::Bvh { path, .. } => input_record(path),
-        MotionSource::Procedural(o) => serde_json::json!({ "procedural": format!("{:?}", o.exercise) }),
+        MotionSource::Procedural(o) => {
+            serde_json::json!({ "procedural": format!("{:?}", o.exercise) })
+        }
     }
 }
 
@@ -562,11 +870,21 @@ fn truncate_animation(a: &mut SkelAnimation, frames: usize) {
 /// The joint the rib cage hangs on: the procedural "Chest", Rigify "spine_003",
 /// Mixamo "Spine2", CMU "Spine1", Unreal "spine_03", else the deepest spine joint below the neck.
 fn chest_joint_index(skeleton: &fatigue_rig::Skeleton) -> Option<usize> {
-    const NAMES: [&str; 7] = ["Chest", "spine_003", "mixamorig:Spine2", "Spine2", "spine_03", "Spine1", "chest"];
+    const NAMES: [&str; 7] = [
+        "Chest",
+        "spine_003",
+        "mixamorig:Spine2",
+        "Spine2",
+        "spine_03",
+        "Spine1",
+        "chest",
+    ];
     for name in NAMES {
         if let Some(i) = (0..skeleton.joints.len()).find(|&j| skeleton.joint_name(j) == name) {
             return Some(i);
         }
     }
-    (0..skeleton.joints.len()).rev().find(|&j| skeleton.joint_name(j).to_lowercase().contains("spine"))
+    (0..skeleton.joints.len())
+        .rev()
+        .find(|&j| skeleton.joint_name(j).to_lowercase().contains("spine"))
 }

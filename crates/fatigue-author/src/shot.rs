@@ -9,7 +9,13 @@ pub const ROOT_LAYER: &str = "fatigue.usda";
 pub const SHOT_LAYER: &str = "shot.usda";
 
 /// Write fatigue.usda: sublayers (strongest first) and the run's provenance.
-pub fn write_root(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, sublayers: &[String], provenance: serde_json::Value) -> Result<(), PxrError> {
+pub fn write_root(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    basics: &ShotBasics,
+    sublayers: &[String],
+    provenance: serde_json::Value,
+) -> Result<(), PxrError> {
     let layer = Layer::create(pxr, path)?;
     let mut meta = basics.metadata("root", Some(provenance));
     meta.doc = Some("fatigue-usd: breathing, flushing and sweating over the base asset. Mute a sublayer to switch an effect off.".into());
@@ -22,10 +28,17 @@ pub fn write_root(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, sublayers: &[
 }
 
 /// Write shot.usda: fatigue.usda over the base (`base_asset` relative to the shot).
-pub fn write_shot(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, base_asset: &str) -> Result<(), PxrError> {
+pub fn write_shot(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    basics: &ShotBasics,
+    base_asset: &str,
+) -> Result<(), PxrError> {
     let layer = Layer::create(pxr, path)?;
     let mut meta = basics.metadata("shot", None);
-    meta.doc = Some("Open this in usdview: the fatigue layers composed over the unmodified base asset.".into());
+    meta.doc = Some(
+        "Open this in usdview: the fatigue layers composed over the unmodified base asset.".into(),
+    );
     layer.set_metadata(pxr, &meta)?;
     layer.add_sublayer(&format!("./{ROOT_LAYER}"))?;
     layer.add_sublayer(base_asset)?;

@@ -30,7 +30,11 @@ pub fn rasterize_uv_mask(mesh: &Mesh, per_vertex: &[f32], size: usize) -> Option
         let count = count.max(0) as usize;
         let face = &mesh.face_vertex_indices[corner..corner + count];
         for k in 1..count.saturating_sub(1) {
-            let corners = [(corner, face[0]), (corner + k, face[k]), (corner + k + 1, face[k + 1])];
+            let corners = [
+                (corner, face[0]),
+                (corner + k, face[k]),
+                (corner + k + 1, face[k + 1]),
+            ];
             let mut tri = [(Vec2::ZERO, 0.0f32); 3];
             let mut ok = true;
             for (slot, &(c, p)) in corners.iter().enumerate() {
@@ -56,7 +60,11 @@ fn fill_triangle(image: &mut [f32], size: usize, tri: [(Vec2, f32); 3]) {
         return;
     }
     let lo = p[0].min(p[1]).min(p[2]).floor().max(Vec2::ZERO);
-    let hi = p[0].max(p[1]).max(p[2]).ceil().min(Vec2::splat(size as f32));
+    let hi = p[0]
+        .max(p[1])
+        .max(p[2])
+        .ceil()
+        .min(Vec2::splat(size as f32));
     for y in lo.y as usize..hi.y as usize {
         for x in lo.x as usize..hi.x as usize {
             let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -76,8 +84,16 @@ fn fill_triangle(image: &mut [f32], size: usize, tri: [(Vec2, f32); 3]) {
 pub fn write_exr_mask(path: &Path, image: &[f32], size: usize) -> Result<(), String> {
     use exr::prelude::*;
     let channel = AnyChannel::new("Y", FlatSamples::F32(image.to_vec()));
-    let layer = Layer::new((size, size), LayerAttributes::named("flushMask"), Encoding::SMALL_LOSSLESS, AnyChannels::sort(smallvec::smallvec![channel]));
-    Image::from_layer(layer).write().to_file(path).map_err(|e| format!("{}: writing EXR: {e}", path.display()))
+    let layer = Layer::new(
+        (size, size),
+        LayerAttributes::named("flushMask"),
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(smallvec::smallvec![channel]),
+    );
+    Image::from_layer(layer)
+        .write()
+        .to_file(path)
+        .map_err(|e| format!("{}: writing EXR: {e}", path.display()))
 }
 
 #[cfg(test)]
@@ -92,7 +108,17 @@ mod tests {
             face_vertex_counts: vec![4],
             face_vertex_indices: vec![0, 1, 2, 3],
             normals: None,
-            uv: Some(Primvar2 { name: "st".into(), values: vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)], indices: None, interpolation: Interpolation::Vertex }),
+            uv: Some(Primvar2 {
+                name: "st".into(),
+                values: vec![
+                    Vec2::new(0.0, 0.0),
+                    Vec2::new(1.0, 0.0),
+                    Vec2::new(1.0, 1.0),
+                    Vec2::new(0.0, 1.0),
+                ],
+                indices: None,
+                interpolation: Interpolation::Vertex,
+            }),
             subsets: vec![],
             skinning: None,
             blend_shapes: vec![],
@@ -108,7 +134,10 @@ mod tests {
         let image = rasterize_uv_mask(&mesh, &mask, 16).unwrap();
         // u = 0 side is 0, u = 1 side is 1: a left-to-right ramp on every row.
         for row in 0..16 {
-            assert!(image[row * 16] < 0.1 && image[row * 16 + 15] > 0.9, "row {row}");
+            assert!(
+                image[row * 16] < 0.1 && image[row * 16 + 15] > 0.9,
+                "row {row}"
+            );
         }
         assert!(image.iter().all(|v| (0.0..=1.0).contains(v)));
     }

@@ -18,11 +18,28 @@ fn shared(relative: &str) -> Option<std::path::PathBuf> {
 
 #[test]
 fn vicon_markers_round_trip_within_1e_4_of_the_file() {
-    let Some(c3d_path) = shared("mocap/c3d/Vicon.c3d") else { return };
-    let base = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/character.usda"));
-    let (capture, _) = synthesize(&SynthOptions { idle_s: 4.0, duration_s: 6.0, cooldown_s: 2.0, ..SynthOptions::default() });
+    let Some(c3d_path) = shared("mocap/c3d/Vicon.c3d") else {
+        return;
+    };
+    let base = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/character.usda"
+    ));
+    let (capture, _) = synthesize(&SynthOptions {
+        idle_s: 4.0,
+        duration_s: 6.0,
+        cooldown_s: 2.0,
+        ..SynthOptions::default()
+    });
     let out = tempfile::tempdir().unwrap();
-    let mut request = AuthorRequest::new(CaptureInput::InMemory { capture: Box::new(capture), label: "synthetic".into() }, base.to_path_buf(), out.path().join("shot"));
+    let mut request = AuthorRequest::new(
+        CaptureInput::InMemory {
+            capture: Box::new(capture),
+            label: "synthetic".into(),
+        },
+        base.to_path_buf(),
+        out.path().join("shot"),
+    );
     request.fps = Some(24.0);
     request.markers = Some(c3d_path.clone());
     request.anatomy = false;
@@ -33,24 +50,65 @@ fn vicon_markers_round_trip_within_1e_4_of_the_file() {
     let k = fatigue_author::layers::markers::metres_per_unit(&c3d.point_units); // stage is metres
     let layer_path = out.path().join("shot/markers.usdc");
     let (checked, worst) = fatigue_pxr::with_pxr(|pxr| {
-        let layer = pxr.sdf.getattr("Layer").unwrap().call_method1("OpenAsAnonymous", (layer_path.to_str().unwrap(),)).unwrap();
-        let path = |name: &str| pxr.sdf.getattr("Path").unwrap().call1((format!("/Character/FatigueMocapMarkers.{name}"),)).unwrap();
-        let labels: Vec<String> = layer.call_method1("GetAttributeAtPath", (path("primvars:fatigue:markerLabels"),)).unwrap().getattr("default").unwrap().extract().unwrap();
+        let layer = pxr
+            .sdf
+            .getattr("Layer")
+            .unwrap()
+            .call_method1("OpenAsAnonymous", (layer_path.to_str().unwrap(),))
+            .unwrap();
+        let path = |name: &str| {
+            pxr.sdf
+                .getattr("Path")
+                .unwrap()
+                .call1((format!("/Character/FatigueMocapMarkers.{name}"),))
+                .unwrap()
+        };
+        let labels: Vec<String> = layer
+            .call_method1(
+                "GetAttributeAtPath",
+                (path("primvars:fatigue:markerLabels"),),
+            )
+            .unwrap()
+            .getattr("default")
+            .unwrap()
+            .extract()
+            .unwrap();
         assert_eq!(labels, c3d.point_labels);
         let (mut checked, mut worst) = (0usize, 0.0f64);
         for (i, frame) in c3d.frames.iter().enumerate() {
             let time = i as f64 / c3d.point_rate * 24.0;
-            let value = layer.call_method1("QueryTimeSample", (path("points"), time)).unwrap();
-            let arr = pxr.np.getattr("ascontiguousarray").unwrap().call1((value, "float32")).unwrap();
+            let value = layer
+                .call_method1("QueryTimeSample", (path("points"), time))
+                .unwrap();
+            let arr = pxr
+                .np
+                .getattr("ascontiguousarray")
+                .unwrap()
+                .call1((value, "float32"))
+                .unwrap();
             let bytes = arr.call_method0("tobytes").unwrap();
-            let floats: Vec<f32> = bytemuck::pod_collect_to_vec(bytes.cast::<PyBytes>().unwrap().as_bytes());
-            let valid = layer.call_method1("QueryTimeSample", (path("primvars:fatigue:markerValid"), time)).unwrap();
+            let floats: Vec<f32> =
+                bytemuck::pod_collect_to_vec(bytes.cast::<PyBytes>().unwrap().as_bytes());
+            let valid = layer
+                .call_method1(
+                    "QueryTimeSample",
+                    (path("primvars:fatigue:markerValid"), time),
+                )
+                .unwrap();
             let valid: Vec<i32> = valid.extract().unwrap();
             for (m, sample) in frame.iter().enumerate() {
-                assert_eq!(valid[m] == 1, sample.is_some(), "validity of marker {m} at frame {i}");
+                assert_eq!(
+                    valid[m] == 1,
+                    sample.is_some(),
+                    "validity of marker {m} at frame {i}"
+                );
                 let Some(p) = sample else { continue };
                 // Stage is Y up: (x, y, z)_stage = (X, Z, -Y) * k.
-                let (x, y, z) = (floats[3 * m] as f64 / k, floats[3 * m + 1] as f64 / k, floats[3 * m + 2] as f64 / k);
+                let (x, y, z) = (
+                    floats[3 * m] as f64 / k,
+                    floats[3 * m + 1] as f64 / k,
+                    floats[3 * m + 2] as f64 / k,
+                );
                 let back = [x, -z, y];
                 for a in 0..3 {
                     worst = worst.max((back[a] - p[a] as f64).abs());
@@ -61,7 +119,13 @@ fn vicon_markers_round_trip_within_1e_4_of_the_file() {
         Ok((checked, worst))
     })
     .unwrap();
-    println!("{checked} valid marker samples, worst round-trip error {worst:.2e} {}", c3d.point_units);
-    assert_eq!(checked, c3d.frames.iter().flatten().filter(|s| s.is_some()).count());
+    println!(
+        "{checked} valid marker samples, worst round-trip error {worst:.2e} {}",
+        c3d.point_units
+    );
+    assert_eq!(
+        checked,
+        c3d.frames.iter().flatten().filter(|s| s.is_some()).count()
+    );
     assert!(worst < 1e-4, "worst {worst}");
 }

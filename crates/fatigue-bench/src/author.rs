@@ -50,7 +50,9 @@ const MOCAP_START_S: f64 = 1.0;
 /// (crates/fatigue-author/src/pipeline.rs).
 fn layer_includes(name: &str) -> &'static str {
     match name {
-        "state.usda" => "reading the base, signal conditioning, physiology, regions, then the FatigueAPI state",
+        "state.usda" => {
+            "reading the base, signal conditioning, physiology, regions, then the FatigueAPI state"
+        }
         "face.usda" => "face shapes and weights",
         "skin.usdc" => "region masks, flush and sweat primvars",
         "chest.usdc" => "chest model fit and per-frame points",
@@ -65,18 +67,27 @@ fn layer_includes(name: &str) -> &'static str {
 }
 
 pub fn run(args: &AuthorArgs) -> Result<String, String> {
-    let valid = args.seconds >= 1.0 && args.seconds.is_finite() && args.fps > 0.0 && args.fps.is_finite();
+    let valid =
+        args.seconds >= 1.0 && args.seconds.is_finite() && args.fps > 0.0 && args.fps.is_finite();
     if !valid {
-        return Err(format!("--seconds {} and --fps {} must be positive (seconds at least 1)", args.seconds, args.fps));
+        return Err(format!(
+            "--seconds {} and --fps {} must be positive (seconds at least 1)",
+            args.seconds, args.fps
+        ));
     }
     let base = write_base(&args.out.join("character"), args.vertices)?;
-    let vertices: usize = fatigue_rig::procedural::build(&character_options(args.vertices)).meshes.iter().map(|m| m.points.len()).sum();
+    let vertices: usize = fatigue_rig::procedural::build(&character_options(args.vertices))
+        .meshes
+        .iter()
+        .map(|m| m.points.len())
+        .sum();
     let request = take_request(args, base)?;
     let expected_frames = (args.seconds * args.fps).round() as usize;
 
     let signals_s = if args.time_signals {
         let started = Instant::now();
-        pipeline::load_features(&request.capture, &request.read_options).map_err(|e| e.to_string())?;
+        pipeline::load_features(&request.capture, &request.read_options)
+            .map_err(|e| e.to_string())?;
         Some(seconds_since(started))
     } else {
         None
@@ -123,19 +134,27 @@ pub fn run(args: &AuthorArgs) -> Result<String, String> {
 }
 
 fn character_options(vertices: usize) -> CharacterOptions {
-    CharacterOptions { vertices, ..CharacterOptions::default() }
+    CharacterOptions {
+        vertices,
+        ..CharacterOptions::default()
+    }
 }
 
 /// The procedural character as a base asset on disk, like `fatigue-usd character` writes it.
 fn write_base(dir: &Path, vertices: usize) -> Result<PathBuf, String> {
     if !(500..=2_000_000).contains(&vertices) {
-        return Err(format!("--vertices {vertices} is out of range 500..2000000"));
+        return Err(format!(
+            "--vertices {vertices} is out of range 500..2000000"
+        ));
     }
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let path = dir.join("character.usda");
     let character = fatigue_rig::procedural::build(&character_options(vertices));
     let doc = format!("fatigue-bench procedural character, {vertices} target vertices");
-    fatigue_pxr::with_pxr(|pxr| fatigue_author::character::write_character(pxr, &path, &character, &doc)).map_err(|e| e.to_string())?;
+    fatigue_pxr::with_pxr(|pxr| {
+        fatigue_author::character::write_character(pxr, &path, &character, &doc)
+    })
+    .map_err(|e| e.to_string())?;
     Ok(path)
 }
 
@@ -144,7 +163,15 @@ fn write_base(dir: &Path, vertices: usize) -> Result<PathBuf, String> {
 fn take_request(args: &AuthorArgs, base: PathBuf) -> Result<AuthorRequest, String> {
     let capture_s = args.seconds + MOCAP_START_S;
     // A sixth idle, half exercise, the rest cool-down (the demo's proportions, stretched).
-    let synth = SynthOptions { exercise: Exercise::JumpingJacks, idle_s: capture_s / 6.0, duration_s: capture_s / 2.0, cooldown_s: capture_s / 3.0, noise: 0.2, seed: args.seed, ..SynthOptions::default() };
+    let synth = SynthOptions {
+        exercise: Exercise::JumpingJacks,
+        idle_s: capture_s / 6.0,
+        duration_s: capture_s / 2.0,
+        cooldown_s: capture_s / 3.0,
+        noise: 0.2,
+        seed: args.seed,
+        ..SynthOptions::default()
+    };
     synth.validate().map_err(|e| e.to_string())?;
     let (capture, truth) = fatigue_physiology::synth::synthesize(&synth);
     let motion = MotionOptions {
@@ -156,7 +183,14 @@ fn take_request(args: &AuthorArgs, base: PathBuf) -> Result<AuthorRequest, Strin
         ..MotionOptions::default()
     };
     let label = format!("synthetic capture (seed {}, {:.0} s)", args.seed, capture_s);
-    let mut request = AuthorRequest::new(CaptureInput::InMemory { capture: Box::new(capture), label }, base, args.out.join("shot"));
+    let mut request = AuthorRequest::new(
+        CaptureInput::InMemory {
+            capture: Box::new(capture),
+            label,
+        },
+        base,
+        args.out.join("shot"),
+    );
     request.motion = MotionSource::Procedural(motion);
     request.fps = Some(args.fps);
     if let Some(frames) = args.chunk_frames {
@@ -168,11 +202,20 @@ fn take_request(args: &AuthorArgs, base: PathBuf) -> Result<AuthorRequest, Strin
 /// Per-layer seconds from the modification times of every file the run wrote, in the
 /// order they were saved. A layer's value-clip chunks and manifest (`clips/chest.0003.usdc`,
 /// saved just before `chest.usdc`) are summed into the layer's row.
-fn layer_breakdown(out: &Path, start: SystemTime, end: SystemTime, cpu: &CpuSamples) -> Vec<serde_json::Value> {
+fn layer_breakdown(
+    out: &Path,
+    start: SystemTime,
+    end: SystemTime,
+    cpu: &CpuSamples,
+) -> Vec<serde_json::Value> {
     let mut saved = Vec::new();
     files_under(out, Path::new(""), &mut saved);
     saved.sort();
-    let gap = |from: SystemTime, to: SystemTime| to.duration_since(from).map(|d| d.as_secs_f64()).unwrap_or(0.0);
+    let gap = |from: SystemTime, to: SystemTime| {
+        to.duration_since(from)
+            .map(|d| d.as_secs_f64())
+            .unwrap_or(0.0)
+    };
     let cpu_between = |from: SystemTime, to: SystemTime| cpu.between(from, to).unwrap_or(0.0);
     let mut groups: Vec<LayerTime> = Vec::new();
     let mut previous = start;
@@ -183,7 +226,15 @@ fn layer_breakdown(out: &Path, start: SystemTime, end: SystemTime, cpu: &CpuSamp
         let group = match groups.iter_mut().position(|g| g.key == key) {
             Some(i) => &mut groups[i],
             None => {
-                groups.push(LayerTime { key: key.clone(), layer: key, seconds: 0.0, cpu_s: 0.0, bytes: 0, files: 0, ends: *modified });
+                groups.push(LayerTime {
+                    key: key.clone(),
+                    layer: key,
+                    seconds: 0.0,
+                    cpu_s: 0.0,
+                    bytes: 0,
+                    files: 0,
+                    ends: *modified,
+                });
                 groups.last_mut().expect("just pushed")
             }
         };
@@ -196,7 +247,15 @@ fn layer_breakdown(out: &Path, start: SystemTime, end: SystemTime, cpu: &CpuSamp
         group.files += 1;
         group.ends = *modified;
     }
-    groups.push(LayerTime { key: String::new(), layer: "(commit)".into(), seconds: gap(previous, end), cpu_s: cpu_between(previous, end), bytes: 0, files: 0, ends: end });
+    groups.push(LayerTime {
+        key: String::new(),
+        layer: "(commit)".into(),
+        seconds: gap(previous, end),
+        cpu_s: cpu_between(previous, end),
+        bytes: 0,
+        files: 0,
+        ends: end,
+    });
     groups
         .into_iter()
         .map(|g| {
@@ -210,7 +269,9 @@ fn layer_breakdown(out: &Path, start: SystemTime, end: SystemTime, cpu: &CpuSamp
 
 /// Every file below `dir` as (mtime, path relative to the walk's root with '/', bytes).
 fn files_under(dir: &Path, relative: &Path, found: &mut Vec<(SystemTime, String, u64)>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     for entry in entries.flatten() {
         let path = entry.path();
         let rel = relative.join(entry.file_name());
@@ -218,7 +279,11 @@ fn files_under(dir: &Path, relative: &Path, found: &mut Vec<(SystemTime, String,
             Ok(m) if m.is_dir() => files_under(&path, &rel, found),
             Ok(m) => {
                 if let Ok(modified) = m.modified() {
-                    let name = rel.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
+                    let name = rel
+                        .components()
+                        .map(|c| c.as_os_str().to_string_lossy())
+                        .collect::<Vec<_>>()
+                        .join("/");
                     found.push((modified, name, m.len()));
                 }
             }
@@ -262,21 +327,42 @@ mod tests {
 
     #[test]
     fn breakdown_charges_each_gap_to_the_file_saved_at_its_end() {
-        let dir = std::env::temp_dir().join(format!("fatigue-bench-breakdown-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("fatigue-bench-breakdown-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(dir.join("clips")).expect("temp dir");
         let start = SystemTime::now() - Duration::from_secs(100);
-        let names = ["state.usda", "clips/chest.0000.usdc", "clips/chest.0001.usdc", "chest.usdc", "shot.usda"];
+        let names = [
+            "state.usda",
+            "clips/chest.0000.usdc",
+            "clips/chest.0001.usdc",
+            "chest.usdc",
+            "shot.usda",
+        ];
         // Saved 10, 30, 59, 60 and 61 s after the start.
         for (name, at) in names.iter().zip([10u64, 30, 59, 60, 61]) {
             let file = std::fs::File::create(dir.join(name)).expect("temp file");
-            file.set_modified(start + Duration::from_secs(at)).expect("set mtime");
+            file.set_modified(start + Duration::from_secs(at))
+                .expect("set mtime");
         }
         let no_cpu = crate::measure::CpuTimeline::start().finish();
         let rows = layer_breakdown(&dir, start, start + Duration::from_secs(65), &no_cpu);
         let _ = std::fs::remove_dir_all(&dir);
-        let seconds: Vec<(String, f64)> = rows.iter().map(|r| (r["layer"].as_str().unwrap_or("").to_string(), r["seconds"].as_f64().unwrap_or(-1.0))).collect();
-        let expected = [("state.usda", 10.0), ("chest.usdc", 50.0), ("shot.usda", 1.0), ("(commit)", 4.0)];
+        let seconds: Vec<(String, f64)> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r["layer"].as_str().unwrap_or("").to_string(),
+                    r["seconds"].as_f64().unwrap_or(-1.0),
+                )
+            })
+            .collect();
+        let expected = [
+            ("state.usda", 10.0),
+            ("chest.usdc", 50.0),
+            ("shot.usda", 1.0),
+            ("(commit)", 4.0),
+        ];
         assert_eq!(seconds.len(), expected.len(), "{seconds:?}");
         for ((name, s), (want_name, want_s)) in seconds.iter().zip(expected) {
             assert_eq!(name, want_name);

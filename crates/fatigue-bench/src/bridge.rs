@@ -32,7 +32,9 @@ pub fn run(args: &BridgeArgs) -> Result<String, String> {
     if args.frames == 0 || args.points == 0 {
         return Err("--frames and --points must be at least 1".into());
     }
-    let samples: Vec<Vec<Vec3>> = (0..args.frames).map(|f| synthetic::points(args.points, f)).collect();
+    let samples: Vec<Vec<Vec3>> = (0..args.frames)
+        .map(|f| synthetic::points(args.points, f))
+        .collect();
     let (author_s, save_s, cpu_s) = with_pxr(|pxr| {
         let before = Usage::now();
         let started = Instant::now();
@@ -46,7 +48,11 @@ pub fn run(args: &BridgeArgs) -> Result<String, String> {
         let author_s = seconds_since(started);
         let saving = Instant::now();
         layer.save()?;
-        Ok((author_s, seconds_since(saving), Usage::now().cpu_since(&before)))
+        Ok((
+            author_s,
+            seconds_since(saving),
+            Usage::now().cpu_since(&before),
+        ))
     })
     .map_err(|e| e.to_string())?;
     let report = serde_json::json!({

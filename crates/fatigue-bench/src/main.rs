@@ -17,7 +17,10 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser, Debug)]
-#[command(name = "fatigue-bench", about = "Timed authoring jobs for benches/*.sh (JSON on stdout)")]
+#[command(
+    name = "fatigue-bench",
+    about = "Timed authoring jobs for benches/*.sh (JSON on stdout)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -26,7 +26,9 @@ pub struct Usage {
 /// Linux only (/proc/self/clear_refs, value 5); returns false where that is unavailable,
 /// and peaks then count from process start.
 pub fn reset_peak_rss() -> bool {
-    cfg!(target_os = "linux") && std::fs::write("/proc/self/clear_refs", "5").is_ok() && linux_peak_rss_mib().is_some()
+    cfg!(target_os = "linux")
+        && std::fs::write("/proc/self/clear_refs", "5").is_ok()
+        && linux_peak_rss_mib().is_some()
 }
 
 /// VmHWM from /proc/self/status (the peak that `reset_peak_rss` resets), MiB.
@@ -46,13 +48,24 @@ impl Usage {
             (usage, ok)
         };
         if !ok {
-            return Usage { cpu_s: f64::NAN, peak_rss_mib: f64::NAN };
+            return Usage {
+                cpu_s: f64::NAN,
+                peak_rss_mib: f64::NAN,
+            };
         }
         let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
         // Linux reports ru_maxrss in KiB, macOS in bytes; Linux's VmHWM can be reset.
-        let bytes_per_unit = if cfg!(target_os = "macos") { 1.0 } else { 1024.0 };
-        let peak_rss_mib = linux_peak_rss_mib().unwrap_or(usage.ru_maxrss as f64 * bytes_per_unit / (1024.0 * 1024.0));
-        Usage { cpu_s: seconds(usage.ru_utime) + seconds(usage.ru_stime), peak_rss_mib }
+        let bytes_per_unit = if cfg!(target_os = "macos") {
+            1.0
+        } else {
+            1024.0
+        };
+        let peak_rss_mib = linux_peak_rss_mib()
+            .unwrap_or(usage.ru_maxrss as f64 * bytes_per_unit / (1024.0 * 1024.0));
+        Usage {
+            cpu_s: seconds(usage.ru_utime) + seconds(usage.ru_stime),
+            peak_rss_mib,
+        }
     }
 
     /// CPU seconds spent since `earlier`.
@@ -86,13 +99,21 @@ impl CpuTimeline {
             samples.push((std::time::SystemTime::now(), Usage::now()));
             samples
         });
-        CpuTimeline { stop, sampler: Some(sampler) }
+        CpuTimeline {
+            stop,
+            sampler: Some(sampler),
+        }
     }
 
     /// Stop sampling; the samples in time order.
     pub fn finish(mut self) -> CpuSamples {
         self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
-        CpuSamples(self.sampler.take().and_then(|s| s.join().ok()).unwrap_or_default())
+        CpuSamples(
+            self.sampler
+                .take()
+                .and_then(|s| s.join().ok())
+                .unwrap_or_default(),
+        )
     }
 }
 
@@ -127,11 +148,30 @@ mod tests {
     #[test]
     fn cpu_samples_charge_the_stretch_between_two_moments() {
         let t0 = SystemTime::UNIX_EPOCH + Duration::from_secs(1000);
-        let s = |dt: u64, cpu_s: f64| (t0 + Duration::from_millis(dt), Usage { cpu_s, peak_rss_mib: 100.0 + dt as f64 });
+        let s = |dt: u64, cpu_s: f64| {
+            (
+                t0 + Duration::from_millis(dt),
+                Usage {
+                    cpu_s,
+                    peak_rss_mib: 100.0 + dt as f64,
+                },
+            )
+        };
         let samples = CpuSamples(vec![s(0, 1.0), s(10, 1.5), s(20, 1.5), s(30, 2.25)]);
-        assert_eq!(samples.at(t0 + Duration::from_millis(15)).map(|u| (u.cpu_s, u.peak_rss_mib)), Some((1.5, 110.0)));
+        assert_eq!(
+            samples
+                .at(t0 + Duration::from_millis(15))
+                .map(|u| (u.cpu_s, u.peak_rss_mib)),
+            Some((1.5, 110.0))
+        );
         assert!(samples.at(t0 - Duration::from_millis(1)).is_none());
-        assert_eq!(samples.between(t0 + Duration::from_millis(5), t0 + Duration::from_millis(35)), Some(1.25));
+        assert_eq!(
+            samples.between(
+                t0 + Duration::from_millis(5),
+                t0 + Duration::from_millis(35)
+            ),
+            Some(1.25)
+        );
     }
 
     /// VmRSS now, MiB (Linux), to compare a freshly reset peak with.
@@ -147,14 +187,19 @@ mod tests {
         std::hint::black_box(&big);
         drop(big);
         if !reset_peak_rss() {
-            eprintln!("SKIP a_reset_peak_forgets_memory_freed_before_it: no /proc/self/clear_refs here");
+            eprintln!(
+                "SKIP a_reset_peak_forgets_memory_freed_before_it: no /proc/self/clear_refs here"
+            );
             return;
         }
         let peak = Usage::now().peak_rss_mib;
         let current = current_rss_mib().expect("VmRSS next to VmHWM");
         // The 256 MiB are gone from the peak: it restarted at the current RSS (other tests'
         // threads may have grown it a little since).
-        assert!(peak < current + 64.0, "peak {peak} MiB after the reset, RSS {current} MiB");
+        assert!(
+            peak < current + 64.0,
+            "peak {peak} MiB after the reset, RSS {current} MiB"
+        );
     }
 
     #[test]
@@ -171,6 +216,9 @@ mod tests {
         let samples = timeline.finish();
         let cpu = samples.between(from, to).expect("sampled");
         // 60 ms of spinning, less what the scheduler took away; never more than wall time x2 cores.
-        assert!(cpu > 0.005 && cpu < 0.2, "cpu {cpu} s for 60 ms of spinning");
+        assert!(
+            cpu > 0.005 && cpu < 0.2,
+            "cpu {cpu} s for 60 ms of spinning"
+        );
     }
 }

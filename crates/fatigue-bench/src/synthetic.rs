@@ -38,7 +38,11 @@ mod tests {
     fn frames_differ_and_repeat_exactly() {
         let a = points(1000, 3);
         assert_eq!(a, points(1000, 3), "the formula must be deterministic");
-        assert_ne!(a, points(1000, 4), "consecutive frames must differ (no dedup shortcut)");
+        assert_ne!(
+            a,
+            points(1000, 4),
+            "consecutive frames must differ (no dedup shortcut)"
+        );
     }
 
     #[test]
@@ -55,19 +59,40 @@ mod tests {
     #[test]
     fn peer_script_builds_the_same_arrays() {
         use pyo3::prelude::*;
-        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/peers/sdf_points.py");
+        let script = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../benches/peers/sdf_points.py"
+        );
         let result = fatigue_pxr::with_pxr(|pxr| {
             let py = pxr.py;
             let run = || -> PyResult<Vec<Vec<u8>>> {
                 let util = py.import("importlib.util")?;
                 let spec = util.call_method1("spec_from_file_location", ("sdf_points", script))?;
                 let module = util.call_method1("module_from_spec", (&spec,))?;
-                spec.getattr("loader")?.call_method1("exec_module", (&module,))?;
-                let (samples, _types) = module.call_method1("synthetic_samples", (3, 500))?.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>()?;
-                let series = samples.call_method0("values")?.try_iter()?.next().expect("one attribute")?;
-                series.try_iter()?.map(|item| item?.get_item(1)?.call_method0("tobytes")?.extract::<Vec<u8>>()).collect()
+                spec.getattr("loader")?
+                    .call_method1("exec_module", (&module,))?;
+                let (samples, _types) = module
+                    .call_method1("synthetic_samples", (3, 500))?
+                    .extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>()?;
+                let series = samples
+                    .call_method0("values")?
+                    .try_iter()?
+                    .next()
+                    .expect("one attribute")?;
+                series
+                    .try_iter()?
+                    .map(|item| {
+                        item?
+                            .get_item(1)?
+                            .call_method0("tobytes")?
+                            .extract::<Vec<u8>>()
+                    })
+                    .collect()
             };
-            run().map_err(|e| fatigue_pxr::PxrError::Python { context: "running sdf_points.synthetic_samples".into(), message: e.to_string() })
+            run().map_err(|e| fatigue_pxr::PxrError::Python {
+                context: "running sdf_points.synthetic_samples".into(),
+                message: e.to_string(),
+            })
         });
         let frames = match result {
             Ok(frames) => frames,
@@ -79,7 +104,11 @@ mod tests {
         };
         assert_eq!(frames.len(), 3);
         for (f, bytes) in frames.iter().enumerate() {
-            let ours: Vec<u8> = points(500, f).iter().flat_map(|p| [p.x, p.y, p.z]).flat_map(f32::to_le_bytes).collect();
+            let ours: Vec<u8> = points(500, f)
+                .iter()
+                .flat_map(|p| [p.x, p.y, p.z])
+                .flat_map(f32::to_le_bytes)
+                .collect();
             assert_eq!(bytes, &ours, "frame {f} differs between Rust and numpy");
         }
     }

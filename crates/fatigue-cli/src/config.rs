@@ -7,7 +7,12 @@
 use std::path::Path;
 
 pub fn apply(argv: Vec<String>) -> Result<Vec<String>, String> {
-    let Some(pos) = argv.iter().position(|a| a == "--config" || a.starts_with("--config=")) else { return Ok(argv) };
+    let Some(pos) = argv
+        .iter()
+        .position(|a| a == "--config" || a.starts_with("--config="))
+    else {
+        return Ok(argv);
+    };
     let path = if let Some(v) = argv[pos].strip_prefix("--config=") {
         v.to_string()
     } else {
@@ -15,12 +20,27 @@ pub fn apply(argv: Vec<String>) -> Result<Vec<String>, String> {
     };
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        let line = e.span().map(|s| text[..s.start].lines().count().max(1)).unwrap_or(0);
+        let line = e
+            .span()
+            .map(|s| text[..s.start].lines().count().max(1))
+            .unwrap_or(0);
         format!("{path}:{line}: {}", e.message())
     })?;
     // The subcommand is the first argument that names one.
-    const SUBCOMMANDS: [&str; 9] = ["author", "demo", "synth", "features", "character", "inspect", "diff", "validate", "report"];
-    let Some(sub_at) = argv.iter().position(|a| SUBCOMMANDS.contains(&a.as_str())) else { return Ok(argv) };
+    const SUBCOMMANDS: [&str; 9] = [
+        "author",
+        "demo",
+        "synth",
+        "features",
+        "character",
+        "inspect",
+        "diff",
+        "validate",
+        "report",
+    ];
+    let Some(sub_at) = argv.iter().position(|a| SUBCOMMANDS.contains(&a.as_str())) else {
+        return Ok(argv);
+    };
     let sub = argv[sub_at].clone();
     let mut injected = Vec::new();
     for (key, value) in &table {
@@ -40,7 +60,12 @@ pub fn apply(argv: Vec<String>) -> Result<Vec<String>, String> {
     Ok(out)
 }
 
-fn push_flag(out: &mut Vec<String>, key: &str, value: &toml::Value, source: &Path) -> Result<(), String> {
+fn push_flag(
+    out: &mut Vec<String>,
+    key: &str,
+    value: &toml::Value,
+    source: &Path,
+) -> Result<(), String> {
     let flag = format!("--{}", key.replace('_', "-"));
     match value {
         toml::Value::Boolean(true) => out.push(flag),
@@ -53,7 +78,10 @@ fn push_flag(out: &mut Vec<String>, key: &str, value: &toml::Value, source: &Pat
                 push_flag(out, key, item, source)?;
             }
         }
-        other => return Err(format!("{}: '{key}' = {other} is not a flag value (use a string, number, boolean or array)", source.display())),
+        other => return Err(format!(
+            "{}: '{key}' = {other} is not a flag value (use a string, number, boolean or array)",
+            source.display()
+        )),
     }
     Ok(())
 }
@@ -66,15 +94,40 @@ mod tests {
     fn config_flags_go_before_the_users_so_the_user_wins() {
         let dir = tempfile::tempdir().unwrap();
         let cfg = dir.path().join("c.toml");
-        std::fs::write(&cfg, "quiet = true\n[author]\nfps = 30\nchest = \"blendshapes\"\n[demo]\nfps = 12\n").unwrap();
-        let argv: Vec<String> = ["fatigue-usd", "--config", cfg.to_str().unwrap(), "author", "--fps", "60"].map(String::from).to_vec();
+        std::fs::write(
+            &cfg,
+            "quiet = true\n[author]\nfps = 30\nchest = \"blendshapes\"\n[demo]\nfps = 12\n",
+        )
+        .unwrap();
+        let argv: Vec<String> = [
+            "fatigue-usd",
+            "--config",
+            cfg.to_str().unwrap(),
+            "author",
+            "--fps",
+            "60",
+        ]
+        .map(String::from)
+        .to_vec();
         let out = apply(argv).unwrap();
         let tail: Vec<&str> = out[4..].iter().map(String::as_str).collect();
         assert_eq!(tail.len(), 7, "{tail:?}");
-        assert_eq!(&tail[5..], ["--fps", "60"], "the user's flag must come last: {tail:?}");
+        assert_eq!(
+            &tail[5..],
+            ["--fps", "60"],
+            "the user's flag must come last: {tail:?}"
+        );
         let injected = tail[..5].join(" ");
-        assert!(injected.contains("--fps 30") && injected.contains("--chest blendshapes") && injected.contains("--quiet"), "{injected}");
-        assert!(!injected.contains("12"), "[demo] must not apply to author: {injected}");
+        assert!(
+            injected.contains("--fps 30")
+                && injected.contains("--chest blendshapes")
+                && injected.contains("--quiet"),
+            "{injected}"
+        );
+        assert!(
+            !injected.contains("12"),
+            "[demo] must not apply to author: {injected}"
+        );
     }
 
     #[test]
@@ -82,7 +135,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let cfg = dir.path().join("bad.toml");
         std::fs::write(&cfg, "fps = 30\nchest = \n").unwrap();
-        let err = apply(["fatigue-usd", "--config", cfg.to_str().unwrap(), "author"].map(String::from).to_vec()).unwrap_err();
+        let err = apply(
+            ["fatigue-usd", "--config", cfg.to_str().unwrap(), "author"]
+                .map(String::from)
+                .to_vec(),
+        )
+        .unwrap_err();
         assert!(err.contains("bad.toml:2"), "{err}");
     }
 }

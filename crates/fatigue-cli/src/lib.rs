@@ -74,7 +74,10 @@ pub struct Failure {
 
 impl Failure {
     pub fn input(message: impl Into<String>) -> Self {
-        Failure { code: EXIT_INPUT, message: message.into() }
+        Failure {
+            code: EXIT_INPUT,
+            message: message.into(),
+        }
     }
 }
 
@@ -102,7 +105,10 @@ pub fn run(argv: Vec<String>) -> i32 {
         }
     };
     install_interrupt_cleanup();
-    let verbosity = Verbosity { quiet: cli.quiet, verbose: cli.verbose };
+    let verbosity = Verbosity {
+        quiet: cli.quiet,
+        verbose: cli.verbose,
+    };
     let result = match cli.command {
         Command::Author(a) => commands::author::run(a, verbosity),
         Command::Demo(a) => commands::demo::run(a, verbosity),

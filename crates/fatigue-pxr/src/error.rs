@@ -14,7 +14,10 @@ pub enum PxrError {
     #[error("{path}: {message}")]
     Asset { path: String, message: String },
     #[error("{path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 impl PxrError {
@@ -22,24 +25,43 @@ impl PxrError {
         let message = pyo3::Python::attach(|py| {
             let value = err.value(py);
             let text = value.str().map(|s| s.to_string()).unwrap_or_default();
-            let kind = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+            let kind = value
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default();
             // pxr's Tf errors are multi-line ("Error in ... at line ..."); keep the gist.
             // Tf repeats the same error per layer it touched: keep each distinct part once.
             let mut parts: Vec<&str> = Vec::new();
-            for part in text.split(['\t', '\n']).map(str::trim).filter(|p| !p.is_empty()) {
+            for part in text
+                .split(['\t', '\n'])
+                .map(str::trim)
+                .filter(|p| !p.is_empty())
+            {
                 if !parts.contains(&part) {
                     parts.push(part);
                 }
             }
             let mut text = parts.join(" | ");
             if text.len() > 600 {
-                let cut = text.char_indices().nth(600).map(|(i, _)| i).unwrap_or(text.len());
+                let cut = text
+                    .char_indices()
+                    .nth(600)
+                    .map(|(i, _)| i)
+                    .unwrap_or(text.len());
                 text.truncate(cut);
                 text.push_str("...");
             }
-            if text.is_empty() { kind } else { format!("{kind}: {text}") }
+            if text.is_empty() {
+                kind
+            } else {
+                format!("{kind}: {text}")
+            }
         });
-        PxrError::Python { context: context.into(), message }
+        PxrError::Python {
+            context: context.into(),
+            message,
+        }
     }
 }
 

@@ -23,7 +23,9 @@ pub use diff::{diff_layers, Difference};
 pub use error::PxrError;
 pub use layer::{AttrOptions, Layer, LayerMetadata, Specifier, Variability};
 pub use python::{with_pxr, Pxr};
-pub use read::{read_character, read_preview_surfaces, read_stage_summary, PreviewSurface, StageSummary};
+pub use read::{
+    read_character, read_preview_surfaces, read_stage_summary, PreviewSurface, StageSummary,
+};
 pub use validate::{validate_shot, Finding, ValidationReport, GENERATOR, GENERATOR_KEY};
 pub use value::Value;
 

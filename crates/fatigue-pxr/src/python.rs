@@ -22,10 +22,21 @@ impl<'py> Pxr<'py> {
     pub fn import(py: Python<'py>) -> Result<Self, PxrError> {
         add_venv_site_packages(py);
         let import = |name: &str| PyModule::import(py, name);
-        match (import("pxr.Sdf"), import("pxr.Usd"), import("pxr.Vt"), import("numpy")) {
+        match (
+            import("pxr.Sdf"),
+            import("pxr.Usd"),
+            import("pxr.Vt"),
+            import("numpy"),
+        ) {
             (Ok(sdf), Ok(usd), Ok(vt), Ok(np)) => {
                 crate::schema::register(py);
-                Ok(Pxr { py, sdf, usd, vt, np })
+                Ok(Pxr {
+                    py,
+                    sdf,
+                    usd,
+                    vt,
+                    np,
+                })
             }
             (sdf, usd, vt, np) => {
                 let failure = [sdf.err(), usd.err(), vt.err(), np.err()]
@@ -46,7 +57,9 @@ impl<'py> Pxr<'py> {
 }
 
 /// Run `f` with the pxr modules, initializing an embedded interpreter if there is none.
-pub fn with_pxr<R>(f: impl for<'py> FnOnce(&Pxr<'py>) -> Result<R, PxrError>) -> Result<R, PxrError> {
+pub fn with_pxr<R>(
+    f: impl for<'py> FnOnce(&Pxr<'py>) -> Result<R, PxrError>,
+) -> Result<R, PxrError> {
     Python::initialize();
     Python::attach(|py| {
         let pxr = Pxr::import(py)?;
@@ -90,7 +103,11 @@ fn missing_pxr_message(py: Python<'_>, failure: &str) -> String {
         Ok((exe, version, path))
     };
     let (exe, version, path) = describe().unwrap_or_default();
-    let exe = if exe.is_empty() { "python3".to_string() } else { exe };
+    let exe = if exe.is_empty() {
+        "python3".to_string()
+    } else {
+        exe
+    };
     format!(
         "cannot import pxr (Pixar USD) or numpy: {failure}\n  \
          Python: {exe} ({})\n  searched sys.path: {}\n  \

@@ -3,7 +3,9 @@
 use crate::error::{Context, PxrError};
 use crate::python::Pxr;
 use crate::value::{read_f32s, read_i32s, read_matrices, read_matrix, read_vec2s, read_vec3s};
-use fatigue_rig::{BlendShape, Character, GeomSubset, Interpolation, Mesh, Primvar2, Skeleton, Skinning, UpAxis};
+use fatigue_rig::{
+    BlendShape, Character, GeomSubset, Interpolation, Mesh, Primvar2, Skeleton, Skinning, UpAxis,
+};
 use glam::DMat4;
 use pyo3::prelude::*;
 use std::path::Path;
@@ -18,9 +20,16 @@ struct Modules<'py> {
 
 /// Open `path` as a composed stage and read every mesh and skeleton under `root`
 /// (default: the stage's defaultPrim, else the pseudo-root).
-pub fn read_character(pxr: &Pxr<'_>, path: &Path, root: Option<&str>) -> Result<Character, PxrError> {
+pub fn read_character(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    root: Option<&str>,
+) -> Result<Character, PxrError> {
     let source = path.display().to_string();
-    let asset_err = |message: String| PxrError::Asset { path: source.clone(), message };
+    let asset_err = |message: String| PxrError::Asset {
+        path: source.clone(),
+        message,
+    };
     if !path.exists() {
         return Err(asset_err("no such file (the base asset must exist)".into()));
     }
@@ -29,40 +38,80 @@ pub fn read_character(pxr: &Pxr<'_>, path: &Path, root: Option<&str>) -> Result<
         geom: pxr.module("pxr.UsdGeom")?,
         skel: pxr.module("pxr.UsdSkel")?,
         shade: pxr.module("pxr.UsdShade")?,
-        default_time: pxr.usd.getattr("TimeCode").and_then(|t| t.call_method0("Default")).context(|| "Usd.TimeCode".into())?,
+        default_time: pxr
+            .usd
+            .getattr("TimeCode")
+            .and_then(|t| t.call_method0("Default"))
+            .context(|| "Usd.TimeCode".into())?,
     };
     let stage = m
         .usd
         .getattr("Stage")
         .and_then(|s| s.call_method1("Open", (source.as_str(),)))
-        .map_err(|e| asset_err(format!("not a USD file pxr can open ({})", PxrError::python("open", e))))?;
+        .map_err(|e| {
+            asset_err(format!(
+                "not a USD file pxr can open ({})",
+                PxrError::python("open", e)
+            ))
+        })?;
     if stage.is_none() {
         return Err(asset_err("not a USD file pxr can open".into()));
     }
     let ctx = || format!("{source}: reading stage metadata");
-    let up: String = m.geom.getattr("GetStageUpAxis").and_then(|f| f.call1((&stage,))).and_then(|v| v.extract()).context(ctx)?;
+    let up: String = m
+        .geom
+        .getattr("GetStageUpAxis")
+        .and_then(|f| f.call1((&stage,)))
+        .and_then(|v| v.extract())
+        .context(ctx)?;
     let up_axis = if up == "Z" { UpAxis::Z } else { UpAxis::Y };
-    let meters_per_unit: f64 = m.geom.getattr("GetStageMetersPerUnit").and_then(|f| f.call1((&stage,))).and_then(|v| v.extract()).context(ctx)?;
+    let meters_per_unit: f64 = m
+        .geom
+        .getattr("GetStageMetersPerUnit")
+        .and_then(|f| f.call1((&stage,)))
+        .and_then(|v| v.extract())
+        .context(ctx)?;
 
     let root_prim = match root {
         Some(r) => stage.call_method1("GetPrimAtPath", (r,)).context(ctx)?,
         None => {
             let d = stage.call_method0("GetDefaultPrim").context(ctx)?;
-            if d.call_method0("IsValid").and_then(|v| v.extract::<bool>()).context(ctx)? { d } else { stage.call_method0("GetPseudoRoot").context(ctx)? }
+            if d.call_method0("IsValid")
+                .and_then(|v| v.extract::<bool>())
+                .context(ctx)?
+            {
+                d
+            } else {
+                stage.call_method0("GetPseudoRoot").context(ctx)?
+            }
         }
     };
-    if !root_prim.call_method0("IsValid").and_then(|v| v.extract::<bool>()).context(ctx)? {
-        return Err(asset_err(format!("no prim at {}", root.unwrap_or("<defaultPrim>"))));
+    if !root_prim
+        .call_method0("IsValid")
+        .and_then(|v| v.extract::<bool>())
+        .context(ctx)?
+    {
+        return Err(asset_err(format!(
+            "no prim at {}",
+            root.unwrap_or("<defaultPrim>")
+        )));
     }
     let root_path = prim_path(&root_prim)?;
 
     let mut meshes = Vec::new();
     let mut skeletons = Vec::new();
     let mut skel_root = None;
-    let range = m.usd.getattr("PrimRange").and_then(|r| r.call1((&root_prim,))).context(ctx)?;
+    let range = m
+        .usd
+        .getattr("PrimRange")
+        .and_then(|r| r.call1((&root_prim,)))
+        .context(ctx)?;
     for prim in range.try_iter().context(ctx)? {
         let prim = prim.context(ctx)?;
-        let type_name: String = prim.call_method0("GetTypeName").and_then(|t| t.extract()).context(ctx)?;
+        let type_name: String = prim
+            .call_method0("GetTypeName")
+            .and_then(|t| t.extract())
+            .context(ctx)?;
         match type_name.as_str() {
             "Mesh" => meshes.push(read_mesh(pxr, &m, &prim, &source)?),
             "Skeleton" => skeletons.push(read_skeleton(pxr, &m, &prim, &source)?),
@@ -71,13 +120,26 @@ pub fn read_character(pxr: &Pxr<'_>, path: &Path, root: Option<&str>) -> Result<
         }
     }
     if meshes.is_empty() {
-        return Err(asset_err(format!("no Mesh prim under {root_path}: fatigue-usd needs a character mesh to deform")));
+        return Err(asset_err(format!(
+            "no Mesh prim under {root_path}: fatigue-usd needs a character mesh to deform"
+        )));
     }
-    Ok(Character { source, up_axis, meters_per_unit, root: root_path, skel_root, meshes, skeletons })
+    Ok(Character {
+        source,
+        up_axis,
+        meters_per_unit,
+        root: root_path,
+        skel_root,
+        meshes,
+        skeletons,
+    })
 }
 
 fn prim_path(prim: &Bound<'_, PyAny>) -> Result<String, PxrError> {
-    prim.call_method0("GetPath").and_then(|p| p.str()).map(|s| s.to_string()).context(|| "prim path".into())
+    prim.call_method0("GetPath")
+        .and_then(|p| p.str())
+        .map(|s| s.to_string())
+        .context(|| "prim path".into())
 }
 
 /// `attr.Get()` at the default time; None when no value is authored.
@@ -86,49 +148,119 @@ fn get<'py>(m: &Modules<'py>, attr: &Bound<'py, PyAny>) -> PyResult<Option<Bound
     Ok(if v.is_none() { None } else { Some(v) })
 }
 
-fn read_mesh(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>, source: &str) -> Result<Mesh, PxrError> {
+fn read_mesh(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+    source: &str,
+) -> Result<Mesh, PxrError> {
     let path = prim_path(prim)?;
     let ctx = || format!("{source}: reading mesh {path}");
-    let mesh = m.geom.getattr("Mesh").and_then(|c| c.call1((prim,))).context(ctx)?;
+    let mesh = m
+        .geom
+        .getattr("Mesh")
+        .and_then(|c| c.call1((prim,)))
+        .context(ctx)?;
     let points = match get(m, &mesh.call_method0("GetPointsAttr").context(ctx)?).context(ctx)? {
         Some(v) => read_vec3s(pxr, &v)?,
         None => Vec::new(),
     };
-    let face_vertex_counts = match get(m, &mesh.call_method0("GetFaceVertexCountsAttr").context(ctx)?).context(ctx)? {
+    let face_vertex_counts = match get(
+        m,
+        &mesh.call_method0("GetFaceVertexCountsAttr").context(ctx)?,
+    )
+    .context(ctx)?
+    {
         Some(v) => read_i32s(pxr, &v)?,
         None => Vec::new(),
     };
-    let face_vertex_indices = match get(m, &mesh.call_method0("GetFaceVertexIndicesAttr").context(ctx)?).context(ctx)? {
+    let face_vertex_indices = match get(
+        m,
+        &mesh.call_method0("GetFaceVertexIndicesAttr").context(ctx)?,
+    )
+    .context(ctx)?
+    {
         Some(v) => read_i32s(pxr, &v)?,
         None => Vec::new(),
     };
-    if let Some(bad) = face_vertex_indices.iter().find(|&&i| i < 0 || i as usize >= points.len()) {
-        return Err(PxrError::Asset { path: source.into(), message: format!("mesh {path}: face vertex index {bad} outside its {} points", points.len()) });
+    if let Some(bad) = face_vertex_indices
+        .iter()
+        .find(|&&i| i < 0 || i as usize >= points.len())
+    {
+        return Err(PxrError::Asset {
+            path: source.into(),
+            message: format!(
+                "mesh {path}: face vertex index {bad} outside its {} points",
+                points.len()
+            ),
+        });
     }
     let normals = match get(m, &mesh.call_method0("GetNormalsAttr").context(ctx)?).context(ctx)? {
         Some(v) => {
-            let interp: String = mesh.call_method0("GetNormalsInterpolation").and_then(|i| i.extract()).context(ctx)?;
-            Some((read_vec3s(pxr, &v)?, Interpolation::from_token(&interp).unwrap_or(Interpolation::Vertex)))
+            let interp: String = mesh
+                .call_method0("GetNormalsInterpolation")
+                .and_then(|i| i.extract())
+                .context(ctx)?;
+            Some((
+                read_vec3s(pxr, &v)?,
+                Interpolation::from_token(&interp).unwrap_or(Interpolation::Vertex),
+            ))
         }
         None => None,
     };
     let uv = read_uv(pxr, m, prim).context(ctx)?;
     let world_transform = {
-        let x = m.geom.getattr("Xformable").and_then(|c| c.call1((prim,))).context(ctx)?;
-        let w = x.call_method1("ComputeLocalToWorldTransform", (&m.default_time,)).context(ctx)?;
+        let x = m
+            .geom
+            .getattr("Xformable")
+            .and_then(|c| c.call1((prim,)))
+            .context(ctx)?;
+        let w = x
+            .call_method1("ComputeLocalToWorldTransform", (&m.default_time,))
+            .context(ctx)?;
         read_matrix(pxr, &w)?
     };
     let subsets = read_subsets(pxr, m, prim).context(ctx)?;
     let skinning = read_skinning(pxr, m, prim).context(ctx)?;
     let blend_shapes = read_blend_shapes(pxr, m, prim).context(ctx)?;
     let material = {
-        let binding = m.shade.getattr("MaterialBindingAPI").and_then(|c| c.call1((prim,))).context(ctx)?;
+        let binding = m
+            .shade
+            .getattr("MaterialBindingAPI")
+            .and_then(|c| c.call1((prim,)))
+            .context(ctx)?;
         let bound = binding.call_method0("ComputeBoundMaterial").context(ctx)?;
         let material = bound.get_item(0).context(ctx)?;
-        let valid: bool = material.call_method0("GetPrim").and_then(|p| p.call_method0("IsValid")).and_then(|v| v.extract()).context(ctx)?;
-        if valid { Some(material.call_method0("GetPath").and_then(|p| p.str()).map(|s| s.to_string()).context(ctx)?) } else { None }
+        let valid: bool = material
+            .call_method0("GetPrim")
+            .and_then(|p| p.call_method0("IsValid"))
+            .and_then(|v| v.extract())
+            .context(ctx)?;
+        if valid {
+            Some(
+                material
+                    .call_method0("GetPath")
+                    .and_then(|p| p.str())
+                    .map(|s| s.to_string())
+                    .context(ctx)?,
+            )
+        } else {
+            None
+        }
     };
-    Ok(Mesh { path, points, face_vertex_counts, face_vertex_indices, normals, uv, subsets, skinning, blend_shapes, world_transform, material })
+    Ok(Mesh {
+        path,
+        points,
+        face_vertex_counts,
+        face_vertex_indices,
+        normals,
+        uv,
+        subsets,
+        skinning,
+        blend_shapes,
+        world_transform,
+        material,
+    })
 }
 
 fn read_uv(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<Option<Primvar2>> {
@@ -139,10 +271,21 @@ fn read_uv(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<
         let pv = pv?;
         let type_name = pv.call_method0("GetTypeName")?.str()?.to_string();
         let name: String = pv.call_method0("GetPrimvarName")?.str()?.to_string();
-        if type_name != "texCoord2f[]" && !(type_name == "float2[]" && (name == "st" || name == "uv")) {
+        if type_name != "texCoord2f[]"
+            && !(type_name == "float2[]" && (name == "st" || name == "uv"))
+        {
             continue;
         }
-        let Some(values) = ({ let v = pv.call_method1("Get", (&m.default_time,))?; if v.is_none() { None } else { Some(v) } }) else { continue };
+        let Some(values) = ({
+            let v = pv.call_method1("Get", (&m.default_time,))?;
+            if v.is_none() {
+                None
+            } else {
+                Some(v)
+            }
+        }) else {
+            continue;
+        };
         let values = read_vec2s(pxr, &values).map_err(to_py)?;
         let indices = if pv.call_method0("IsIndexed")?.extract::<bool>()? {
             Some(read_i32s(pxr, &pv.call_method0("GetIndices")?).map_err(to_py)?)
@@ -150,7 +293,12 @@ fn read_uv(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<
             None
         };
         let interp: String = pv.call_method0("GetInterpolation")?.extract()?;
-        let candidate = Primvar2 { name: name.clone(), values, indices, interpolation: Interpolation::from_token(&interp).unwrap_or(Interpolation::Vertex) };
+        let candidate = Primvar2 {
+            name: name.clone(),
+            values,
+            indices,
+            interpolation: Interpolation::from_token(&interp).unwrap_or(Interpolation::Vertex),
+        };
         // Prefer "st" (the USD convention) over other texcoord sets.
         if best.is_none() || name == "st" {
             best = Some(candidate);
@@ -159,40 +307,82 @@ fn read_uv(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<
     Ok(best)
 }
 
-fn read_subsets(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<Vec<GeomSubset>> {
+fn read_subsets(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+) -> PyResult<Vec<GeomSubset>> {
     let imageable = m.geom.getattr("Imageable")?.call1((prim,))?;
-    let subsets = m.geom.getattr("Subset")?.call_method1("GetAllGeomSubsets", (imageable,))?;
+    let subsets = m
+        .geom
+        .getattr("Subset")?
+        .call_method1("GetAllGeomSubsets", (imageable,))?;
     let mut out = Vec::new();
     for s in subsets.try_iter()? {
         let s = s?;
-        let name: String = s.call_method0("GetPrim")?.call_method0("GetName")?.extract()?;
-        let element_type: String = s.call_method0("GetElementTypeAttr")?.call_method0("Get")?.extract().unwrap_or_else(|_| "face".into());
-        let indices_value = s.call_method0("GetIndicesAttr")?.call_method1("Get", (&m.default_time,))?;
-        let indices = if indices_value.is_none() { Vec::new() } else { read_i32s(pxr, &indices_value).map_err(to_py)? };
-        out.push(GeomSubset { name, element_type, indices });
+        let name: String = s
+            .call_method0("GetPrim")?
+            .call_method0("GetName")?
+            .extract()?;
+        let element_type: String = s
+            .call_method0("GetElementTypeAttr")?
+            .call_method0("Get")?
+            .extract()
+            .unwrap_or_else(|_| "face".into());
+        let indices_value = s
+            .call_method0("GetIndicesAttr")?
+            .call_method1("Get", (&m.default_time,))?;
+        let indices = if indices_value.is_none() {
+            Vec::new()
+        } else {
+            read_i32s(pxr, &indices_value).map_err(to_py)?
+        };
+        out.push(GeomSubset {
+            name,
+            element_type,
+            indices,
+        });
     }
     Ok(out)
 }
 
-fn read_skinning(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<Option<Skinning>> {
+fn read_skinning(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+) -> PyResult<Option<Skinning>> {
     let binding = m.skel.getattr("BindingAPI")?.call1((prim,))?;
     let skeleton = binding.call_method0("GetInheritedSkeleton")?;
-    if !skeleton.call_method0("GetPrim")?.call_method0("IsValid")?.extract::<bool>()? {
+    if !skeleton
+        .call_method0("GetPrim")?
+        .call_method0("IsValid")?
+        .extract::<bool>()?
+    {
         return Ok(None);
     }
     let indices_pv = binding.call_method0("GetJointIndicesPrimvar")?;
     let weights_pv = binding.call_method0("GetJointWeightsPrimvar")?;
-    if !indices_pv.call_method0("HasValue")?.extract::<bool>()? || !weights_pv.call_method0("HasValue")?.extract::<bool>()? {
+    if !indices_pv.call_method0("HasValue")?.extract::<bool>()?
+        || !weights_pv.call_method0("HasValue")?.extract::<bool>()?
+    {
         return Ok(None);
     }
     let joint_indices = read_i32s(pxr, &indices_pv.call_method0("Get")?).map_err(to_py)?;
     let joint_weights = read_f32s(pxr, &weights_pv.call_method0("Get")?).map_err(to_py)?;
     let element_size: i64 = indices_pv.call_method0("GetElementSize")?.extract()?;
     let joints_value = binding.call_method0("GetJointsAttr")?.call_method0("Get")?;
-    let joints = if joints_value.is_none() { None } else { Some(joints_value.extract::<Vec<String>>()?) };
+    let joints = if joints_value.is_none() {
+        None
+    } else {
+        Some(joints_value.extract::<Vec<String>>()?)
+    };
     let gbt_attr = binding.call_method0("GetGeomBindTransformAttr")?;
     let gbt = gbt_attr.call_method0("Get")?;
-    let geom_bind_transform = if gbt.is_none() { DMat4::IDENTITY } else { read_matrix(pxr, &gbt).map_err(to_py)? };
+    let geom_bind_transform = if gbt.is_none() {
+        DMat4::IDENTITY
+    } else {
+        read_matrix(pxr, &gbt).map_err(to_py)?
+    };
     Ok(Some(Skinning {
         skeleton: skeleton.call_method0("GetPath")?.str()?.to_string(),
         joints,
@@ -203,14 +393,22 @@ fn read_skinning(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyR
     }))
 }
 
-fn read_blend_shapes(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) -> PyResult<Vec<BlendShape>> {
+fn read_blend_shapes(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+) -> PyResult<Vec<BlendShape>> {
     let binding = m.skel.getattr("BindingAPI")?.call1((prim,))?;
-    let names_value = binding.call_method0("GetBlendShapesAttr")?.call_method0("Get")?;
+    let names_value = binding
+        .call_method0("GetBlendShapesAttr")?
+        .call_method0("Get")?;
     if names_value.is_none() {
         return Ok(Vec::new());
     }
     let names: Vec<String> = names_value.extract()?;
-    let targets = binding.call_method0("GetBlendShapeTargetsRel")?.call_method0("GetTargets")?;
+    let targets = binding
+        .call_method0("GetBlendShapeTargetsRel")?
+        .call_method0("GetTargets")?;
     let stage = prim.call_method0("GetStage")?;
     let mut out = Vec::new();
     for (name, target) in names.into_iter().zip(targets.try_iter()?) {
@@ -218,24 +416,71 @@ fn read_blend_shapes(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>) ->
         let shape_prim = stage.call_method1("GetPrimAtPath", (&target,))?;
         let shape = m.skel.getattr("BlendShape")?.call1((shape_prim,))?;
         let offsets = shape.call_method0("GetOffsetsAttr")?.call_method0("Get")?;
-        let offsets = if offsets.is_none() { Vec::new() } else { read_vec3s(pxr, &offsets).map_err(to_py)? };
-        let pi = shape.call_method0("GetPointIndicesAttr")?.call_method0("Get")?;
-        let point_indices = if pi.is_none() { None } else { Some(read_i32s(pxr, &pi).map_err(to_py)?) };
-        out.push(BlendShape { name, path: target.str()?.to_string(), offsets, point_indices });
+        let offsets = if offsets.is_none() {
+            Vec::new()
+        } else {
+            read_vec3s(pxr, &offsets).map_err(to_py)?
+        };
+        let pi = shape
+            .call_method0("GetPointIndicesAttr")?
+            .call_method0("Get")?;
+        let point_indices = if pi.is_none() {
+            None
+        } else {
+            Some(read_i32s(pxr, &pi).map_err(to_py)?)
+        };
+        out.push(BlendShape {
+            name,
+            path: target.str()?.to_string(),
+            offsets,
+            point_indices,
+        });
     }
     Ok(out)
 }
 
-fn read_skeleton(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>, source: &str) -> Result<Skeleton, PxrError> {
+fn read_skeleton(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+    source: &str,
+) -> Result<Skeleton, PxrError> {
     let path = prim_path(prim)?;
     let ctx = || format!("{source}: reading skeleton {path}");
-    let skel = m.skel.getattr("Skeleton").and_then(|c| c.call1((prim,))).context(ctx)?;
-    let joints_value = skel.call_method0("GetJointsAttr").and_then(|a| a.call_method0("Get")).context(ctx)?;
-    let joints: Vec<String> = if joints_value.is_none() { Vec::new() } else { joints_value.extract().context(ctx)? };
-    let bind = skel.call_method0("GetBindTransformsAttr").and_then(|a| a.call_method0("Get")).context(ctx)?;
-    let bind_transforms = if bind.is_none() { vec![DMat4::IDENTITY; joints.len()] } else { read_matrices(pxr, &bind)? };
-    let rest = skel.call_method0("GetRestTransformsAttr").and_then(|a| a.call_method0("Get")).context(ctx)?;
-    let skeleton_stub = Skeleton { path: path.clone(), joints: joints.clone(), bind_transforms: bind_transforms.clone(), rest_transforms: Vec::new(), world_transform: DMat4::IDENTITY };
+    let skel = m
+        .skel
+        .getattr("Skeleton")
+        .and_then(|c| c.call1((prim,)))
+        .context(ctx)?;
+    let joints_value = skel
+        .call_method0("GetJointsAttr")
+        .and_then(|a| a.call_method0("Get"))
+        .context(ctx)?;
+    let joints: Vec<String> = if joints_value.is_none() {
+        Vec::new()
+    } else {
+        joints_value.extract().context(ctx)?
+    };
+    let bind = skel
+        .call_method0("GetBindTransformsAttr")
+        .and_then(|a| a.call_method0("Get"))
+        .context(ctx)?;
+    let bind_transforms = if bind.is_none() {
+        vec![DMat4::IDENTITY; joints.len()]
+    } else {
+        read_matrices(pxr, &bind)?
+    };
+    let rest = skel
+        .call_method0("GetRestTransformsAttr")
+        .and_then(|a| a.call_method0("Get"))
+        .context(ctx)?;
+    let skeleton_stub = Skeleton {
+        path: path.clone(),
+        joints: joints.clone(),
+        bind_transforms: bind_transforms.clone(),
+        rest_transforms: Vec::new(),
+        world_transform: DMat4::IDENTITY,
+    };
     let rest_transforms = if rest.is_none() {
         // UsdSkel's fallback: rest = bind expressed relative to the parent's bind.
         (0..joints.len())
@@ -250,13 +495,30 @@ fn read_skeleton(pxr: &Pxr<'_>, m: &Modules<'_>, prim: &Bound<'_, PyAny>, source
     if bind_transforms.len() != joints.len() || rest_transforms.len() != joints.len() {
         return Err(PxrError::Asset {
             path: source.into(),
-            message: format!("skeleton {path}: {} joints but {} bindTransforms and {} restTransforms", joints.len(), bind_transforms.len(), rest_transforms.len()),
+            message: format!(
+                "skeleton {path}: {} joints but {} bindTransforms and {} restTransforms",
+                joints.len(),
+                bind_transforms.len(),
+                rest_transforms.len()
+            ),
         });
     }
-    let x = m.geom.getattr("Xformable").and_then(|c| c.call1((prim,))).context(ctx)?;
-    let w = x.call_method1("ComputeLocalToWorldTransform", (&m.default_time,)).context(ctx)?;
+    let x = m
+        .geom
+        .getattr("Xformable")
+        .and_then(|c| c.call1((prim,)))
+        .context(ctx)?;
+    let w = x
+        .call_method1("ComputeLocalToWorldTransform", (&m.default_time,))
+        .context(ctx)?;
     let world_transform = read_matrix(pxr, &w)?;
-    Ok(Skeleton { path, joints, bind_transforms, rest_transforms, world_transform })
+    Ok(Skeleton {
+        path,
+        joints,
+        bind_transforms,
+        rest_transforms,
+        world_transform,
+    })
 }
 
 /// A UsdPreviewSurface the base binds to a mesh, with the inputs fatigue-usd may drive.
@@ -274,42 +536,87 @@ pub struct PreviewSurface {
 }
 
 /// The UsdPreviewSurface shaders inside `material` (a Material prim path) of the asset.
-pub fn read_preview_surfaces(pxr: &Pxr<'_>, asset: &Path, material: &str) -> Result<Vec<PreviewSurface>, PxrError> {
+pub fn read_preview_surfaces(
+    pxr: &Pxr<'_>,
+    asset: &Path,
+    material: &str,
+) -> Result<Vec<PreviewSurface>, PxrError> {
     let source = asset.display().to_string();
     let ctx = || format!("{source}: reading material {material}");
-    let stage = pxr.usd.getattr("Stage").and_then(|s| s.call_method1("Open", (source.as_str(),))).context(ctx)?;
-    let prim = stage.call_method1("GetPrimAtPath", (material,)).context(ctx)?;
+    let stage = pxr
+        .usd
+        .getattr("Stage")
+        .and_then(|s| s.call_method1("Open", (source.as_str(),)))
+        .context(ctx)?;
+    let prim = stage
+        .call_method1("GetPrimAtPath", (material,))
+        .context(ctx)?;
     let shade = pxr.module("pxr.UsdShade")?;
     let mut out = Vec::new();
-    let range = pxr.usd.getattr("PrimRange").and_then(|r| r.call1((&prim,))).context(ctx)?;
+    let range = pxr
+        .usd
+        .getattr("PrimRange")
+        .and_then(|r| r.call1((&prim,)))
+        .context(ctx)?;
     for p in range.try_iter().context(ctx)? {
         let p = p.context(ctx)?;
-        let shader = shade.getattr("Shader").and_then(|c| c.call1((&p,))).context(ctx)?;
-        if !p.call_method1("IsA", (shade.getattr("Shader").context(ctx)?,)).and_then(|v| v.extract::<bool>()).context(ctx)? {
+        let shader = shade
+            .getattr("Shader")
+            .and_then(|c| c.call1((&p,)))
+            .context(ctx)?;
+        if !p
+            .call_method1("IsA", (shade.getattr("Shader").context(ctx)?,))
+            .and_then(|v| v.extract::<bool>())
+            .context(ctx)?
+        {
             continue;
         }
-        let id = shader.call_method0("GetShaderId").and_then(|i| i.extract::<Option<String>>()).context(ctx)?;
+        let id = shader
+            .call_method0("GetShaderId")
+            .and_then(|i| i.extract::<Option<String>>())
+            .context(ctx)?;
         if id.as_deref() != Some("UsdPreviewSurface") {
             continue;
         }
         let mut connected = Vec::new();
         let mut input = |name: &str| -> Result<Option<Bound<'_, PyAny>>, PxrError> {
             let inp = shader.call_method1("GetInput", (name,)).context(ctx)?;
-            if inp.is_none() || !inp.call_method0("GetAttr").and_then(|a| a.call_method0("IsValid")).and_then(|v| v.extract::<bool>()).unwrap_or(false) {
+            if inp.is_none()
+                || !inp
+                    .call_method0("GetAttr")
+                    .and_then(|a| a.call_method0("IsValid"))
+                    .and_then(|v| v.extract::<bool>())
+                    .unwrap_or(false)
+            {
                 return Ok(None);
             }
-            if inp.call_method0("HasConnectedSource").and_then(|v| v.extract::<bool>()).context(ctx)? {
+            if inp
+                .call_method0("HasConnectedSource")
+                .and_then(|v| v.extract::<bool>())
+                .context(ctx)?
+            {
                 connected.push(name.to_string());
                 return Ok(None);
             }
             let v = inp.call_method0("Get").context(ctx)?;
             Ok(if v.is_none() { None } else { Some(v) })
         };
-        let diffuse_color = input("diffuseColor")?.and_then(|v| v.extract::<(f32, f32, f32)>().ok()).map(|(r, g, b)| [r, g, b]);
+        let diffuse_color = input("diffuseColor")?
+            .and_then(|v| v.extract::<(f32, f32, f32)>().ok())
+            .map(|(r, g, b)| [r, g, b]);
         let roughness = input("roughness")?.and_then(|v| v.extract::<f32>().ok());
         let clearcoat = input("clearcoat")?.and_then(|v| v.extract::<f32>().ok());
-        let clearcoat_roughness = input("clearcoatRoughness")?.and_then(|v| v.extract::<f32>().ok());
-        out.push(PreviewSurface { material: material.to_string(), shader: prim_path(&p)?, diffuse_color, roughness, clearcoat, clearcoat_roughness, connected });
+        let clearcoat_roughness =
+            input("clearcoatRoughness")?.and_then(|v| v.extract::<f32>().ok());
+        out.push(PreviewSurface {
+            material: material.to_string(),
+            shader: prim_path(&p)?,
+            diffuse_color,
+            roughness,
+            clearcoat,
+            clearcoat_roughness,
+            connected,
+        });
     }
     Ok(out)
 }
@@ -349,38 +656,110 @@ pub struct AttrSummary {
 
 /// Open a layer or shot as a composed stage and summarize prims, attributes and ranges.
 /// Ranges look at up to `max_samples_scanned` time samples per attribute, evenly spread.
-pub fn read_stage_summary(pxr: &Pxr<'_>, path: &Path, max_samples_scanned: usize) -> Result<StageSummary, PxrError> {
+pub fn read_stage_summary(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    max_samples_scanned: usize,
+) -> Result<StageSummary, PxrError> {
     let source = path.display().to_string();
     let ctx = || format!("{source}: summarizing");
-    let stage = pxr.usd.getattr("Stage").and_then(|s| s.call_method1("Open", (source.as_str(),))).context(ctx)?;
+    let stage = pxr
+        .usd
+        .getattr("Stage")
+        .and_then(|s| s.call_method1("Open", (source.as_str(),)))
+        .context(ctx)?;
     let geom = pxr.module("pxr.UsdGeom")?;
-    let up_axis: String = geom.getattr("GetStageUpAxis").and_then(|f| f.call1((&stage,))).and_then(|v| v.extract()).context(ctx)?;
-    let meters_per_unit: f64 = geom.getattr("GetStageMetersPerUnit").and_then(|f| f.call1((&stage,))).and_then(|v| v.extract()).context(ctx)?;
-    let start_time_code: f64 = stage.call_method0("GetStartTimeCode").and_then(|v| v.extract()).context(ctx)?;
-    let end_time_code: f64 = stage.call_method0("GetEndTimeCode").and_then(|v| v.extract()).context(ctx)?;
-    let time_codes_per_second: f64 = stage.call_method0("GetTimeCodesPerSecond").and_then(|v| v.extract()).context(ctx)?;
+    let up_axis: String = geom
+        .getattr("GetStageUpAxis")
+        .and_then(|f| f.call1((&stage,)))
+        .and_then(|v| v.extract())
+        .context(ctx)?;
+    let meters_per_unit: f64 = geom
+        .getattr("GetStageMetersPerUnit")
+        .and_then(|f| f.call1((&stage,)))
+        .and_then(|v| v.extract())
+        .context(ctx)?;
+    let start_time_code: f64 = stage
+        .call_method0("GetStartTimeCode")
+        .and_then(|v| v.extract())
+        .context(ctx)?;
+    let end_time_code: f64 = stage
+        .call_method0("GetEndTimeCode")
+        .and_then(|v| v.extract())
+        .context(ctx)?;
+    let time_codes_per_second: f64 = stage
+        .call_method0("GetTimeCodesPerSecond")
+        .and_then(|v| v.extract())
+        .context(ctx)?;
     let root_layer = stage.call_method0("GetRootLayer").context(ctx)?;
-    let sublayers: Vec<String> = root_layer.getattr("subLayerPaths").and_then(|l| l.extract()).context(ctx)?;
+    let sublayers: Vec<String> = root_layer
+        .getattr("subLayerPaths")
+        .and_then(|l| l.extract())
+        .context(ctx)?;
     let mut prims = Vec::new();
-    for prim in stage.call_method0("Traverse").and_then(|t| t.try_iter()).context(ctx)? {
+    for prim in stage
+        .call_method0("Traverse")
+        .and_then(|t| t.try_iter())
+        .context(ctx)?
+    {
         let prim = prim.context(ctx)?;
         let path = prim_path(&prim)?;
-        let type_name: String = prim.call_method0("GetTypeName").and_then(|t| t.extract()).context(ctx)?;
+        let type_name: String = prim
+            .call_method0("GetTypeName")
+            .and_then(|t| t.extract())
+            .context(ctx)?;
         let mut attributes = Vec::new();
-        for attr in prim.call_method0("GetAuthoredAttributes").and_then(|a| a.try_iter()).context(ctx)? {
+        for attr in prim
+            .call_method0("GetAuthoredAttributes")
+            .and_then(|a| a.try_iter())
+            .context(ctx)?
+        {
             let attr = attr.context(ctx)?;
-            let name: String = attr.call_method0("GetName").and_then(|n| n.extract()).context(ctx)?;
-            let attr_type = attr.call_method0("GetTypeName").and_then(|t| t.str()).map(|s| s.to_string()).context(ctx)?;
-            let times: Vec<f64> = attr.call_method0("GetTimeSamples").and_then(|t| t.extract()).context(ctx)?;
+            let name: String = attr
+                .call_method0("GetName")
+                .and_then(|n| n.extract())
+                .context(ctx)?;
+            let attr_type = attr
+                .call_method0("GetTypeName")
+                .and_then(|t| t.str())
+                .map(|s| s.to_string())
+                .context(ctx)?;
+            let times: Vec<f64> = attr
+                .call_method0("GetTimeSamples")
+                .and_then(|t| t.extract())
+                .context(ctx)?;
             let range = numeric_range(pxr, &attr, &times, max_samples_scanned);
-            attributes.push(AttrSummary { name, type_name: attr_type, time_samples: times.len(), range });
+            attributes.push(AttrSummary {
+                name,
+                type_name: attr_type,
+                time_samples: times.len(),
+                range,
+            });
         }
-        prims.push(PrimSummary { path, type_name, attributes });
+        prims.push(PrimSummary {
+            path,
+            type_name,
+            attributes,
+        });
     }
-    Ok(StageSummary { path: source, up_axis, meters_per_unit, start_time_code, end_time_code, time_codes_per_second, sublayers, prims })
+    Ok(StageSummary {
+        path: source,
+        up_axis,
+        meters_per_unit,
+        start_time_code,
+        end_time_code,
+        time_codes_per_second,
+        sublayers,
+        prims,
+    })
 }
 
-fn numeric_range(pxr: &Pxr<'_>, attr: &Bound<'_, PyAny>, times: &[f64], max_scanned: usize) -> Option<(f64, f64)> {
+fn numeric_range(
+    pxr: &Pxr<'_>,
+    attr: &Bound<'_, PyAny>,
+    times: &[f64],
+    max_scanned: usize,
+) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     let mut look = |value: Bound<'_, PyAny>| {
@@ -388,9 +767,23 @@ fn numeric_range(pxr: &Pxr<'_>, attr: &Bound<'_, PyAny>, times: &[f64], max_scan
             return;
         }
         if let Ok(arr) = pxr.np.getattr("asarray").and_then(|f| f.call1((value,))) {
-            let numeric = arr.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()).map(|k| "fiub".contains(k.as_str())).unwrap_or(false);
-            if numeric && arr.getattr("size").and_then(|s| s.extract::<usize>()).unwrap_or(0) > 0 {
-                if let (Ok(a), Ok(b)) = (arr.call_method0("min").and_then(|v| v.extract::<f64>()), arr.call_method0("max").and_then(|v| v.extract::<f64>())) {
+            let numeric = arr
+                .getattr("dtype")
+                .and_then(|d| d.getattr("kind"))
+                .and_then(|k| k.extract::<String>())
+                .map(|k| "fiub".contains(k.as_str()))
+                .unwrap_or(false);
+            if numeric
+                && arr
+                    .getattr("size")
+                    .and_then(|s| s.extract::<usize>())
+                    .unwrap_or(0)
+                    > 0
+            {
+                if let (Ok(a), Ok(b)) = (
+                    arr.call_method0("min").and_then(|v| v.extract::<f64>()),
+                    arr.call_method0("max").and_then(|v| v.extract::<f64>()),
+                ) {
                     lo = lo.min(a);
                     hi = hi.max(b);
                 }

@@ -23,10 +23,15 @@ pub(crate) fn register(py: Python<'_>) {
 fn try_register(py: Python<'_>) -> PyResult<()> {
     let plug = PyModule::import(py, "pxr.Plug")?;
     let registry = plug.getattr("Registry")?.call0()?;
-    if !registry.call_method1("GetPluginWithName", (PLUGIN_NAME,))?.is_none() {
+    if !registry
+        .call_method1("GetPluginWithName", (PLUGIN_NAME,))?
+        .is_none()
+    {
         return Ok(());
     }
-    let Some(dir) = materialize() else { return Ok(()) };
+    let Some(dir) = materialize() else {
+        return Ok(());
+    };
     registry.call_method1("RegisterPlugins", (dir.to_string_lossy().as_ref(),))?;
     Ok(())
 }
@@ -57,5 +62,7 @@ fn write_atomic(path: &std::path::Path, text: &str) -> Option<()> {
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf29ce484222325u64, |h, b| (h ^ *b as u64).wrapping_mul(0x100000001b3))
+    bytes.iter().fold(0xcbf29ce484222325u64, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x100000001b3)
+    })
 }

@@ -34,28 +34,67 @@ impl ValidationReport {
 /// Validate a shot (or any layer): composed-stage validators, then our own checks on the
 /// layers fatigue-usd wrote (those whose customLayerData says generator = fatigue-usd).
 /// `samples_checked` bounds how many time samples per attribute the size checks read.
-pub fn validate_shot(pxr: &Pxr<'_>, shot: &Path, samples_checked: usize) -> Result<ValidationReport, PxrError> {
+pub fn validate_shot(
+    pxr: &Pxr<'_>,
+    shot: &Path,
+    samples_checked: usize,
+) -> Result<ValidationReport, PxrError> {
     let source = shot.display().to_string();
     if !shot.exists() {
-        return Err(PxrError::Asset { path: source, message: "no such file".into() });
+        return Err(PxrError::Asset {
+            path: source,
+            message: "no such file".into(),
+        });
     }
     let ctx = || format!("{source}: validating");
-    let stage = pxr.usd.getattr("Stage").and_then(|s| s.call_method1("Open", (source.as_str(),))).map_err(|e| PxrError::Asset { path: source.clone(), message: format!("cannot open as USD ({})", PxrError::python("open", e)) })?;
+    let stage = pxr
+        .usd
+        .getattr("Stage")
+        .and_then(|s| s.call_method1("Open", (source.as_str(),)))
+        .map_err(|e| PxrError::Asset {
+            path: source.clone(),
+            message: format!("cannot open as USD ({})", PxrError::python("open", e)),
+        })?;
     let mut findings = Vec::new();
 
     // 1. Pixar's validators (usdchecker's successor).
     let validation = pxr.module("pxr.UsdValidation")?;
-    let registry = validation.getattr("ValidationRegistry").and_then(|r| r.call0()).context(ctx)?;
-    let validators = registry.call_method0("GetOrLoadAllValidators").context(ctx)?;
-    let vctx = validation.getattr("ValidationContext").and_then(|c| c.call1((validators,))).context(ctx)?;
+    let registry = validation
+        .getattr("ValidationRegistry")
+        .and_then(|r| r.call0())
+        .context(ctx)?;
+    let validators = registry
+        .call_method0("GetOrLoadAllValidators")
+        .context(ctx)?;
+    let vctx = validation
+        .getattr("ValidationContext")
+        .and_then(|c| c.call1((validators,)))
+        .context(ctx)?;
     let errors = vctx.call_method1("Validate", (&stage,)).context(ctx)?;
-    let error_type = validation.getattr("ValidationErrorType").and_then(|t| t.getattr("Error")).context(ctx)?;
+    let error_type = validation
+        .getattr("ValidationErrorType")
+        .and_then(|t| t.getattr("Error"))
+        .context(ctx)?;
     for e in errors.try_iter().context(ctx)? {
         let e = e.context(ctx)?;
-        let is_error = e.call_method0("GetType").and_then(|t| t.eq(&error_type)).unwrap_or(false);
-        let name = e.call_method0("GetIdentifier").and_then(|n| n.str()).map(|s| s.to_string()).unwrap_or_default();
-        let message = e.call_method0("GetErrorAsString").and_then(|n| n.extract::<String>()).unwrap_or_default();
-        findings.push(Finding { severity: if is_error { "error" } else { "warning" }, check: format!("UsdValidation:{name}"), message });
+        let is_error = e
+            .call_method0("GetType")
+            .and_then(|t| t.eq(&error_type))
+            .unwrap_or(false);
+        let name = e
+            .call_method0("GetIdentifier")
+            .and_then(|n| n.str())
+            .map(|s| s.to_string())
+            .unwrap_or_default();
+        let message = e
+            .call_method0("GetErrorAsString")
+            .and_then(|n| n.extract::<String>())
+            .unwrap_or_default();
+        findings.push(Finding {
+            severity: if is_error { "error" } else { "warning" },
+            check: format!("UsdValidation:{name}"),
+            message,
+        });
     }
 
     // 2. Our layers in the stage's layer stack.
@@ -64,12 +103,22 @@ pub fn validate_shot(pxr: &Pxr<'_>, shot: &Path, samples_checked: usize) -> Resu
     for layer in stack.try_iter().context(ctx)? {
         let layer = layer.context(ctx)?;
         let data = layer.getattr("customLayerData").context(ctx)?;
-        let generator = data.get_item(GENERATOR_KEY).ok().and_then(|g| g.extract::<String>().ok());
+        let generator = data
+            .get_item(GENERATOR_KEY)
+            .ok()
+            .and_then(|g| g.extract::<String>().ok());
         if generator.as_deref() == Some(GENERATOR) {
             ours.push(layer);
         }
     }
-    let layer_names: Vec<String> = ours.iter().map(|l| l.getattr("identifier").and_then(|i| i.extract::<String>()).unwrap_or_default()).collect();
+    let layer_names: Vec<String> = ours
+        .iter()
+        .map(|l| {
+            l.getattr("identifier")
+                .and_then(|i| i.extract::<String>())
+                .unwrap_or_default()
+        })
+        .collect();
     let py_code = c"
 def fatigue_checks(stage, layers, samples_checked):
     import os
@@ -134,14 +183,39 @@ def fatigue_checks(stage, layers, samples_checked):
 ";
     let globals = pyo3::types::PyDict::new(pxr.py);
     pxr.py.run(py_code, Some(&globals), None).context(ctx)?;
-    let check = globals.get_item("fatigue_checks").context(ctx)?.ok_or_else(|| PxrError::Python { context: ctx(), message: "check function missing".into() })?;
+    let check = globals
+        .get_item("fatigue_checks")
+        .context(ctx)?
+        .ok_or_else(|| PxrError::Python {
+            context: ctx(),
+            message: "check function missing".into(),
+        })?;
     let layer_list = pyo3::types::PyList::new(pxr.py, &ours).context(ctx)?;
-    let results: Vec<(String, String, String)> = check.call1((&stage, layer_list, samples_checked)).and_then(|r| r.extract()).context(ctx)?;
+    let results: Vec<(String, String, String)> = check
+        .call1((&stage, layer_list, samples_checked))
+        .and_then(|r| r.extract())
+        .context(ctx)?;
     for (severity, check, message) in results {
-        findings.push(Finding { severity: if severity == "error" { "error" } else { "warning" }, check, message });
+        findings.push(Finding {
+            severity: if severity == "error" {
+                "error"
+            } else {
+                "warning"
+            },
+            check,
+            message,
+        });
     }
     if ours.is_empty() {
-        findings.push(Finding { severity: "warning", check: "layers".into(), message: "no layer written by fatigue-usd in this stage's layer stack".into() });
+        findings.push(Finding {
+            severity: "warning",
+            check: "layers".into(),
+            message: "no layer written by fatigue-usd in this stage's layer stack".into(),
+        });
     }
-    Ok(ValidationReport { shot: source, layers_checked: layer_names, findings })
+    Ok(ValidationReport {
+        shot: source,
+        layers_checked: layer_names,
+        findings,
+    })
 }

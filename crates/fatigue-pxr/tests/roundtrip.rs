@@ -9,17 +9,43 @@ const POINTS: usize = 10_000;
 const SAMPLES: usize = 100;
 
 fn points_at(frame: usize) -> Vec<Vec3> {
-    (0..POINTS).map(|i| Vec3::new(i as f32 * 0.001, (frame as f32 * 0.37 + i as f32).sin(), frame as f32 - 0.5 * i as f32)).collect()
+    (0..POINTS)
+        .map(|i| {
+            Vec3::new(
+                i as f32 * 0.001,
+                (frame as f32 * 0.37 + i as f32).sin(),
+                frame as f32 - 0.5 * i as f32,
+            )
+        })
+        .collect()
 }
 
 fn quats_at(frame: usize) -> Vec<Quat> {
-    (0..64).map(|i| Quat::from_euler(glam::EulerRot::XYZ, frame as f32 * 0.01, i as f32 * 0.1, 0.3)).collect()
+    (0..64)
+        .map(|i| {
+            Quat::from_euler(
+                glam::EulerRot::XYZ,
+                frame as f32 * 0.01,
+                i as f32 * 0.1,
+                0.3,
+            )
+        })
+        .collect()
 }
 
 /// Raw bytes of what pxr reads back, as numpy sees the Vt array.
 fn bytes_of(value: &Bound<'_, PyAny>, np: &Bound<'_, PyModule>, dtype: &str) -> Vec<u8> {
-    let arr = np.getattr("ascontiguousarray").unwrap().call1((value, dtype)).unwrap();
-    arr.call_method0("tobytes").unwrap().cast::<PyBytes>().unwrap().as_bytes().to_vec()
+    let arr = np
+        .getattr("ascontiguousarray")
+        .unwrap()
+        .call1((value, dtype))
+        .unwrap();
+    arr.call_method0("tobytes")
+        .unwrap()
+        .cast::<PyBytes>()
+        .unwrap()
+        .as_bytes()
+        .to_vec()
 }
 
 #[test]
@@ -29,20 +55,55 @@ fn time_samples_survive_a_save_and_reopen() {
     let tokens: Vec<String> = (0..50).map(|i| format!("joint_{i}")).collect();
     with_pxr(|pxr| {
         let layer = Layer::create(pxr, &path)?;
-        layer.set_metadata(pxr, &LayerMetadata { up_axis: Some("Z".into()), meters_per_unit: Some(0.01), time_codes_per_second: Some(30.0), start_time_code: Some(0.0), end_time_code: Some(SAMPLES as f64 - 1.0), default_prim: Some("A".into()), ..Default::default() })?;
+        layer.set_metadata(
+            pxr,
+            &LayerMetadata {
+                up_axis: Some("Z".into()),
+                meters_per_unit: Some(0.01),
+                time_codes_per_second: Some(30.0),
+                start_time_code: Some(0.0),
+                end_time_code: Some(SAMPLES as f64 - 1.0),
+                default_prim: Some("A".into()),
+                ..Default::default()
+            },
+        )?;
         layer.prim(pxr, "/A/Mesh", Specifier::Def, Some("Mesh"))?;
-        layer.attribute(pxr, "/A/Mesh", "points", "point3f[]", &AttrOptions::default())?;
+        layer.attribute(
+            pxr,
+            "/A/Mesh",
+            "points",
+            "point3f[]",
+            &AttrOptions::default(),
+        )?;
         layer.prim(pxr, "/A/Anim", Specifier::Def, Some("SkelAnimation"))?;
-        layer.attribute(pxr, "/A/Anim", "rotations", "quatf[]", &AttrOptions::default())?;
+        layer.attribute(
+            pxr,
+            "/A/Anim",
+            "rotations",
+            "quatf[]",
+            &AttrOptions::default(),
+        )?;
         layer.attribute(pxr, "/A/Anim", "scales", "half3[]", &AttrOptions::default())?;
-        layer.attribute_with_default(pxr, "/A/Anim", "joints", "token[]", &AttrOptions { variability: Some(fatigue_pxr::Variability::Uniform), ..Default::default() }, Value::TokenArray(&tokens))?;
+        layer.attribute_with_default(
+            pxr,
+            "/A/Anim",
+            "joints",
+            "token[]",
+            &AttrOptions {
+                variability: Some(fatigue_pxr::Variability::Uniform),
+                ..Default::default()
+            },
+            Value::TokenArray(&tokens),
+        )?;
         let points = layer.attribute_path(pxr, "/A/Mesh", "points")?;
         let rotations = layer.attribute_path(pxr, "/A/Anim", "rotations")?;
         let scales = layer.attribute_path(pxr, "/A/Anim", "scales")?;
         for f in 0..SAMPLES {
             layer.set_time_sample(pxr, &points, f as f64, Value::Vec3fArray(&points_at(f)))?;
             layer.set_time_sample(pxr, &rotations, f as f64, Value::QuatfArray(&quats_at(f)))?;
-            let s: Vec<Vec3> = (0..64).map(|i| Vec3::splat(1.0 + (i + f) as f32 / 64.0)).collect();
+            let s: Vec<Vec3> = (0..64)
+                .map(|i| Vec3::splat(1.0 + (i + f) as f32 / 64.0))
+                .collect();
             layer.set_time_sample(pxr, &scales, f as f64, Value::Half3Array(&s))?;
         }
         layer.save()?;
@@ -50,30 +111,76 @@ fn time_samples_survive_a_save_and_reopen() {
     })
     .unwrap();
     assert!(path.exists());
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).filter(|n| n.to_string_lossy().contains(".tmp-")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().contains(".tmp-"))
+        .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 
     with_pxr(|pxr| {
-        let reopened = pxr.sdf.getattr("Layer").unwrap().call_method1("OpenAsAnonymous", (path.to_str().unwrap(),)).unwrap();
+        let reopened = pxr
+            .sdf
+            .getattr("Layer")
+            .unwrap()
+            .call_method1("OpenAsAnonymous", (path.to_str().unwrap(),))
+            .unwrap();
         let sdf_path = |p: &str| pxr.sdf.getattr("Path").unwrap().call1((p,)).unwrap();
-        let times: Vec<f64> = reopened.call_method1("ListTimeSamplesForPath", (sdf_path("/A/Mesh.points"),)).unwrap().extract().unwrap();
+        let times: Vec<f64> = reopened
+            .call_method1("ListTimeSamplesForPath", (sdf_path("/A/Mesh.points"),))
+            .unwrap()
+            .extract()
+            .unwrap();
         assert_eq!(times.len(), SAMPLES);
         for f in [0usize, 1, 57, SAMPLES - 1] {
-            let got = reopened.call_method1("QueryTimeSample", (sdf_path("/A/Mesh.points"), f as f64)).unwrap();
-            assert_eq!(bytes_of(&got, &pxr.np, "float32"), bytemuck::cast_slice::<Vec3, u8>(&points_at(f)), "points at frame {f}");
-            let got = reopened.call_method1("QueryTimeSample", (sdf_path("/A/Anim.rotations"), f as f64)).unwrap();
-            assert_eq!(bytes_of(&got, &pxr.np, "float32"), bytemuck::cast_slice::<Quat, u8>(&quats_at(f)), "rotations at frame {f}");
+            let got = reopened
+                .call_method1("QueryTimeSample", (sdf_path("/A/Mesh.points"), f as f64))
+                .unwrap();
+            assert_eq!(
+                bytes_of(&got, &pxr.np, "float32"),
+                bytemuck::cast_slice::<Vec3, u8>(&points_at(f)),
+                "points at frame {f}"
+            );
+            let got = reopened
+                .call_method1("QueryTimeSample", (sdf_path("/A/Anim.rotations"), f as f64))
+                .unwrap();
+            assert_eq!(
+                bytes_of(&got, &pxr.np, "float32"),
+                bytemuck::cast_slice::<Quat, u8>(&quats_at(f)),
+                "rotations at frame {f}"
+            );
             // Also through Gf: the real part must be where pxr expects it.
             let first = got.get_item(0).unwrap();
             let real: f32 = first.call_method0("GetReal").unwrap().extract().unwrap();
             assert!((real - quats_at(f)[0].w).abs() < 1e-7);
-            let got = reopened.call_method1("QueryTimeSample", (sdf_path("/A/Anim.scales"), f as f64)).unwrap();
-            let expected: Vec<u16> = (0..64).flat_map(|i| [1.0 + (i + f) as f32 / 64.0; 3]).map(|v| half::f16::from_f32(v).to_bits()).collect();
-            assert_eq!(bytes_of(&got, &pxr.np, "float16"), bytemuck::cast_slice::<u16, u8>(&expected), "scales at frame {f}");
+            let got = reopened
+                .call_method1("QueryTimeSample", (sdf_path("/A/Anim.scales"), f as f64))
+                .unwrap();
+            let expected: Vec<u16> = (0..64)
+                .flat_map(|i| [1.0 + (i + f) as f32 / 64.0; 3])
+                .map(|v| half::f16::from_f32(v).to_bits())
+                .collect();
+            assert_eq!(
+                bytes_of(&got, &pxr.np, "float16"),
+                bytemuck::cast_slice::<u16, u8>(&expected),
+                "scales at frame {f}"
+            );
         }
-        let joints: Vec<String> = reopened.call_method1("GetAttributeAtPath", (sdf_path("/A/Anim.joints"),)).unwrap().getattr("default").unwrap().extract().unwrap();
+        let joints: Vec<String> = reopened
+            .call_method1("GetAttributeAtPath", (sdf_path("/A/Anim.joints"),))
+            .unwrap()
+            .getattr("default")
+            .unwrap()
+            .extract()
+            .unwrap();
         assert_eq!(joints, tokens);
-        let up: String = reopened.getattr("pseudoRoot").unwrap().call_method1("GetInfo", ("upAxis",)).unwrap().extract().unwrap();
+        let up: String = reopened
+            .getattr("pseudoRoot")
+            .unwrap()
+            .call_method1("GetInfo", ("upAxis",))
+            .unwrap()
+            .extract()
+            .unwrap();
         assert_eq!(up, "Z");
         Ok(())
     })
@@ -99,7 +206,11 @@ fn a_matrix_round_trips_with_translation_in_the_last_row() {
     with_pxr(|pxr| {
         let v = Value::Matrix4d(&m).to_python(pxr)?;
         let t = v.call_method0("ExtractTranslation").unwrap();
-        let xyz: (f64, f64, f64) = (t.get_item(0).unwrap().extract().unwrap(), t.get_item(1).unwrap().extract().unwrap(), t.get_item(2).unwrap().extract().unwrap());
+        let xyz: (f64, f64, f64) = (
+            t.get_item(0).unwrap().extract().unwrap(),
+            t.get_item(1).unwrap().extract().unwrap(),
+            t.get_item(2).unwrap().extract().unwrap(),
+        );
         assert_eq!(xyz, (1.0, 2.0, 3.0));
         Ok(())
     })
@@ -128,11 +239,23 @@ fn the_blender_character_reads_into_rust_structs() {
     assert_eq!(character.meshes.len(), 1);
     let mesh = &character.meshes[0];
     assert_eq!(mesh.points.len(), 1226);
-    assert_eq!(mesh.face_vertex_counts.iter().map(|&c| c as usize).sum::<usize>(), mesh.face_vertex_indices.len());
-    assert!(mesh.uv.as_ref().is_some_and(|uv| uv.interpolation == fatigue_rig::Interpolation::FaceVarying));
+    assert_eq!(
+        mesh.face_vertex_counts
+            .iter()
+            .map(|&c| c as usize)
+            .sum::<usize>(),
+        mesh.face_vertex_indices.len()
+    );
+    assert!(mesh
+        .uv
+        .as_ref()
+        .is_some_and(|uv| uv.interpolation == fatigue_rig::Interpolation::FaceVarying));
     let skin = mesh.skinning.as_ref().expect("male_base is skinned");
     assert_eq!(skin.skeleton, "/root/metarig/metarig");
-    assert_eq!(skin.joint_indices.len(), mesh.points.len() * skin.element_size);
+    assert_eq!(
+        skin.joint_indices.len(),
+        mesh.points.len() * skin.element_size
+    );
     let skeleton = &character.skeletons[0];
     assert_eq!(skeleton.joints.len(), 56);
     assert_eq!(skeleton.joints[0], "spine");
@@ -145,15 +268,24 @@ fn the_blender_character_reads_into_rust_structs() {
 fn a_missing_or_non_usd_base_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope.usda");
-    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &missing, None)).unwrap_err().to_string();
-    assert!(err.contains("nope.usda") && err.contains("no such file"), "{err}");
+    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &missing, None))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("nope.usda") && err.contains("no such file"),
+        "{err}"
+    );
     let junk = dir.path().join("junk.usda");
     std::fs::write(&junk, "this is not usd").unwrap();
-    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &junk, None)).unwrap_err().to_string();
+    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &junk, None))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("junk.usda"), "{err}");
     let empty = dir.path().join("empty.usda");
     std::fs::write(&empty, "#usda 1.0\ndef Xform \"A\" {}\n").unwrap();
-    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &empty, None)).unwrap_err().to_string();
+    let err = with_pxr(|pxr| fatigue_pxr::read_character(pxr, &empty, None))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("no Mesh"), "{err}");
 }
 

@@ -33,23 +33,46 @@ fn input_error(e: impl std::fmt::Display) -> PyErr {
 /// Conditioned features of a capture, as a JSON string.
 #[pyfunction]
 #[pyo3(signature = (capture, ekg_channel=None))]
-fn features_json(py: Python<'_>, capture: PathBuf, ekg_channel: Option<String>) -> PyResult<String> {
-    let read = fatigue_signals::ReadOptions { ekg_channel: ekg_channel.clone(), ..Default::default() };
-    let (_, features) = py.detach(|| pipeline::load_features(&CaptureInput::File(capture), &read)).map_err(input_error)?;
+fn features_json(
+    py: Python<'_>,
+    capture: PathBuf,
+    ekg_channel: Option<String>,
+) -> PyResult<String> {
+    let read = fatigue_signals::ReadOptions {
+        ekg_channel: ekg_channel.clone(),
+        ..Default::default()
+    };
+    let (_, features) = py
+        .detach(|| pipeline::load_features(&CaptureInput::File(capture), &read))
+        .map_err(input_error)?;
     serde_json::to_string(&features).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-fn numpy_f32<'py>(py: Python<'py>, np: &Bound<'py, PyModule>, values: &[f32]) -> PyResult<Bound<'py, PyAny>> {
+fn numpy_f32<'py>(
+    py: Python<'py>,
+    np: &Bound<'py, PyModule>,
+    values: &[f32],
+) -> PyResult<Bound<'py, PyAny>> {
     let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
     // frombuffer views the bytes; copy() gives the caller a writable array it owns.
-    np.getattr("frombuffer")?.call1((PyBytes::new(py, &bytes), "<f4"))?.call_method0("copy")
+    np.getattr("frombuffer")?
+        .call1((PyBytes::new(py, &bytes), "<f4"))?
+        .call_method0("copy")
 }
 
 /// Per-frame fatigue parameters: a dict of name -> numpy float32 array (one per frame),
 /// plus "provenance" (name -> "measured"/"estimated"/"synthetic") and "warnings".
 #[pyfunction]
 #[pyo3(signature = (capture, fps=24.0, subject=None, model="data", start_s=0.0, frame_count=None))]
-fn frame_params<'py>(py: Python<'py>, capture: PathBuf, fps: f64, subject: Option<PathBuf>, model: &str, start_s: f64, frame_count: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
+fn frame_params<'py>(
+    py: Python<'py>,
+    capture: PathBuf,
+    fps: f64,
+    subject: Option<PathBuf>,
+    model: &str,
+    start_s: f64,
+    frame_count: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
     let model = parse_model(model)?;
     let profile = match &subject {
         Some(p) => Profile::from_toml_file(p).map_err(input_error)?,
@@ -57,9 +80,23 @@ fn frame_params<'py>(py: Python<'py>, capture: PathBuf, fps: f64, subject: Optio
     };
     let params = py
         .detach(|| -> Result<_, String> {
-            let (_, features) = pipeline::load_features(&CaptureInput::File(capture), &Default::default()).map_err(|e| e.to_string())?;
-            let count = frame_count.unwrap_or_else(|| ((features.duration_s - start_s).max(0.0) * fps).floor() as usize);
-            fatigue_physiology::compute(&features, &profile, &ParamOptions { fps, start_s, frame_count: count, model }).map_err(|e| e.to_string())
+            let (_, features) =
+                pipeline::load_features(&CaptureInput::File(capture), &Default::default())
+                    .map_err(|e| e.to_string())?;
+            let count = frame_count.unwrap_or_else(|| {
+                ((features.duration_s - start_s).max(0.0) * fps).floor() as usize
+            });
+            fatigue_physiology::compute(
+                &features,
+                &profile,
+                &ParamOptions {
+                    fps,
+                    start_s,
+                    frame_count: count,
+                    model,
+                },
+            )
+            .map_err(|e| e.to_string())
         })
         .map_err(input_error)?;
     let np = PyModule::import(py, "numpy")?;
@@ -77,8 +114,14 @@ fn frame_params<'py>(py: Python<'py>, capture: PathBuf, fps: f64, subject: Optio
         ("mouth_open", &params.mouth_open),
         ("nostril_flare", &params.nostril_flare),
         ("exertion", &params.exertion),
-        ("lung_rest_volume_l", std::slice::from_ref(&params.lung_rest_volume_l)),
-        ("heart_rest_volume_ml", std::slice::from_ref(&params.heart_rest_volume_ml)),
+        (
+            "lung_rest_volume_l",
+            std::slice::from_ref(&params.lung_rest_volume_l),
+        ),
+        (
+            "heart_rest_volume_ml",
+            std::slice::from_ref(&params.heart_rest_volume_ml),
+        ),
     ];
     for (name, values) in series {
         out.set_item(name, numpy_f32(py, &np, values)?)?;
@@ -98,7 +141,9 @@ fn parse_model(model: &str) -> PyResult<Model> {
     match model {
         "data" => Ok(Model::Data),
         "sine" => Ok(Model::Sine),
-        other => Err(PyValueError::new_err(format!("model must be 'data' or 'sine', not {other:?}"))),
+        other => Err(PyValueError::new_err(format!(
+            "model must be 'data' or 'sine', not {other:?}"
+        ))),
     }
 }
 
@@ -106,20 +151,41 @@ fn parse_model(model: &str) -> PyResult<Model> {
 #[pyfunction]
 #[pyo3(signature = (capture, base, out, mocap=None, subject=None, fps=None, chest="points", model="data", chunk_frames=None, anatomy=true, droplets=true))]
 #[allow(clippy::too_many_arguments)]
-fn author(py: Python<'_>, capture: PathBuf, base: PathBuf, out: PathBuf, mocap: Option<PathBuf>, subject: Option<PathBuf>, fps: Option<f64>, chest: &str, model: &str, chunk_frames: Option<usize>, anatomy: bool, droplets: bool) -> PyResult<String> {
+fn author(
+    py: Python<'_>,
+    capture: PathBuf,
+    base: PathBuf,
+    out: PathBuf,
+    mocap: Option<PathBuf>,
+    subject: Option<PathBuf>,
+    fps: Option<f64>,
+    chest: &str,
+    model: &str,
+    chunk_frames: Option<usize>,
+    anatomy: bool,
+    droplets: bool,
+) -> PyResult<String> {
     let mut request = AuthorRequest::new(CaptureInput::File(capture), base, out);
     if let Some(s) = &subject {
         request.profile = Profile::from_toml_file(s).map_err(input_error)?;
         request.profile_source = Some(s.clone());
     }
     if let Some(m) = mocap {
-        request.motion = MotionSource::Bvh { path: m, joint_map: None, scale: None };
+        request.motion = MotionSource::Bvh {
+            path: m,
+            joint_map: None,
+            scale: None,
+        };
     }
     request.fps = fps;
     request.chest = match chest {
         "points" => ChestMode::Points,
         "blendshapes" => ChestMode::BlendShapes,
-        other => return Err(PyValueError::new_err(format!("chest must be 'points' or 'blendshapes', not {other:?}"))),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "chest must be 'points' or 'blendshapes', not {other:?}"
+            )))
+        }
     };
     request.model = parse_model(model)?;
     if let Some(c) = chunk_frames {
@@ -129,7 +195,9 @@ fn author(py: Python<'_>, capture: PathBuf, base: PathBuf, out: PathBuf, mocap: 
     request.droplets = droplets;
     // Released here, the GIL is taken back only around pxr calls (the pipeline attaches
     // for them), so a DCC's other Python threads keep running during the Rust work.
-    let summary = py.detach(|| pipeline::author(&request)).map_err(input_error)?;
+    let summary = py
+        .detach(|| pipeline::author(&request))
+        .map_err(input_error)?;
     serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 

@@ -17,11 +17,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fatigue_signals::read_capture(Path::new(source), &Default::default())?
     };
     let features = fatigue_signals::process(&capture, &Default::default())?;
-    let bvh = rest.first().map(fatigue_motion::bvh::read_bvh).transpose()?;
+    let bvh = rest
+        .first()
+        .map(fatigue_motion::bvh::read_bvh)
+        .transpose()?;
     let fps = rest.get(1).map(|f| f.parse()).transpose()?.unwrap_or(30.0);
-    let params = compute(&features, &Profile::default_for(Sex::Male), &ParamOptions::covering(&features, fps, Model::Data))?;
+    let params = compute(
+        &features,
+        &Profile::default_for(Sex::Male),
+        &ParamOptions::covering(&features, fps, Model::Data),
+    )?;
     let started = std::time::Instant::now();
-    let files = fatigue_report::write_report(&capture, &features, &params, bvh.as_ref(), Path::new(out), &Default::default())?;
+    let files = fatigue_report::write_report(
+        &capture,
+        &features,
+        &params,
+        bvh.as_ref(),
+        Path::new(out),
+        &Default::default(),
+    )?;
     for f in &files {
         println!("{} ({} bytes)", f.display(), std::fs::metadata(f)?.len());
     }

@@ -91,7 +91,11 @@ fn extremes(bucket: &[f64]) -> Option<((usize, f64), (usize, f64))> {
         }
     }
     let (min, max) = (min?, max?);
-    Some(if min.0 <= max.0 { (min, max) } else { (max, min) })
+    Some(if min.0 <= max.0 {
+        (min, max)
+    } else {
+        (max, min)
+    })
 }
 
 /// Collects points into polylines, breaking at non-finite values.
@@ -124,10 +128,13 @@ pub fn value_range<'a>(points: impl IntoIterator<Item = &'a (f64, f64)>) -> Opti
 
 /// Finite (min, max) of some values; `None` when none is finite.
 pub fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
-    values.into_iter().filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-    })
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
 }
 
 #[cfg(test)]
@@ -139,21 +146,37 @@ mod tests {
         let mut samples = vec![0.0; 100_000];
         samples[54_321] = 7.5;
         samples[12_345] = -3.0;
-        let series = Uniform { samples: &samples, start_s: 0.0, rate_hz: 1000.0 };
+        let series = Uniform {
+            samples: &samples,
+            start_s: 0.0,
+            rate_hz: 1000.0,
+        };
         let lines = envelope(series, 0.0, 100.0, 500);
         let points: Vec<_> = lines.iter().flatten().collect();
         assert!(points.len() <= 1000, "{} points", points.len());
         assert_eq!(value_range(points.iter().copied()), Some((-3.0, 7.5)));
         // The spike is drawn at its own time, not at the start of its bucket.
-        assert!(points.iter().any(|&&(t, v)| v == 7.5 && (t - 54.321).abs() < 1e-9));
+        assert!(points
+            .iter()
+            .any(|&&(t, v)| v == 7.5 && (t - 54.321).abs() < 1e-9));
     }
 
     #[test]
     fn gaps_split_the_line_and_short_series_pass_through() {
         let samples = [1.0, 2.0, f64::NAN, f64::NAN, 3.0, 4.0, 5.0];
-        let series = Uniform { samples: &samples, start_s: 10.0, rate_hz: 2.0 };
+        let series = Uniform {
+            samples: &samples,
+            start_s: 10.0,
+            rate_hz: 2.0,
+        };
         let lines = envelope(series, 0.0, 100.0, 100);
-        assert_eq!(lines, vec![vec![(10.0, 1.0), (10.5, 2.0)], vec![(12.0, 3.0), (12.5, 4.0), (13.0, 5.0)]]);
+        assert_eq!(
+            lines,
+            vec![
+                vec![(10.0, 1.0), (10.5, 2.0)],
+                vec![(12.0, 3.0), (12.5, 4.0), (13.0, 5.0)]
+            ]
+        );
         // Only the samples inside the window are drawn.
         let inside = envelope(series, 12.4, 12.6, 100);
         assert_eq!(inside, vec![vec![(12.5, 4.0)]]);

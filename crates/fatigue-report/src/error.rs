@@ -31,6 +31,9 @@ pub enum ReportError {
 
 impl ReportError {
     pub(crate) fn draw(figure: &str, error: impl std::fmt::Display) -> ReportError {
-        ReportError::Draw { figure: figure.to_string(), message: error.to_string() }
+        ReportError::Draw {
+            figure: figure.to_string(),
+            message: error.to_string(),
+        }
     }
 }

@@ -36,11 +36,16 @@ impl Layout {
 
     /// How many pixel columns the plotting area has: the envelope resolution.
     pub fn plot_columns(&self) -> usize {
-        self.width_px.saturating_sub(Self::Y_LABEL_AREA_PX + Self::RIGHT_MARGIN_PX + 10).max(50) as usize
+        self.width_px
+            .saturating_sub(Self::Y_LABEL_AREA_PX + Self::RIGHT_MARGIN_PX + 10)
+            .max(50) as usize
     }
 
     pub fn size_of(&self, figure: &Figure) -> (u32, u32) {
-        (self.width_px, Self::HEADER_PX + self.panel_height_px * figure.panels.len() as u32)
+        (
+            self.width_px,
+            Self::HEADER_PX + self.panel_height_px * figure.panels.len() as u32,
+        )
     }
 }
 
@@ -91,7 +96,11 @@ pub struct Markers {
 impl Markers {
     /// Dots small enough that thousands of them over a long capture stay apart.
     fn radius(&self, x_range: (f64, f64), columns: usize) -> u32 {
-        let shown = self.points.iter().filter(|(t, _)| *t >= x_range.0 && *t <= x_range.1).count();
+        let shown = self
+            .points
+            .iter()
+            .filter(|(t, _)| *t >= x_range.0 && *t <= x_range.1)
+            .count();
         let per_column = shown as f64 / columns.max(1) as f64;
         if per_column > 1.0 {
             1
@@ -163,7 +172,8 @@ impl Panel {
     }
 
     fn is_empty(&self) -> bool {
-        self.traces.iter().all(|t| t.lines.is_empty()) && self.markers.iter().all(|m| m.points.is_empty())
+        self.traces.iter().all(|t| t.lines.is_empty())
+            && self.markers.iter().all(|m| m.points.is_empty())
     }
 }
 
@@ -171,10 +181,18 @@ impl Panel {
 fn tick_label(value: f64, span: f64) -> String {
     // Half the expected tick spacing: ticks fall on multiples of 1, 2, 2.5 or 5.
     let resolution = span / 12.0;
-    let decimals = if resolution > 0.0 && resolution.is_finite() { (-resolution.log10()).ceil().clamp(0.0, 6.0) as usize } else { 0 };
+    let decimals = if resolution > 0.0 && resolution.is_finite() {
+        (-resolution.log10()).ceil().clamp(0.0, 6.0) as usize
+    } else {
+        0
+    };
     let text = format!("{value:.decimals$}");
     // "-0.0" reads as a different number from "0.0".
-    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         text.trim_start_matches('-').to_string()
     } else {
         text
@@ -187,7 +205,8 @@ pub fn render_png(figure: &Figure, layout: &Layout) -> Result<Vec<u8>, ReportErr
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
         draw(figure, layout, &root).map_err(|e| ReportError::draw(figure.name, e))?;
-        root.present().map_err(|e| ReportError::draw(figure.name, e))?;
+        root.present()
+            .map_err(|e| ReportError::draw(figure.name, e))?;
     }
     let mut png = Vec::new();
     use image::ImageEncoder;
@@ -202,7 +221,8 @@ pub fn render_svg(figure: &Figure, layout: &Layout) -> Result<String, ReportErro
     {
         let root = SVGBackend::with_string(&mut svg, layout.size_of(figure)).into_drawing_area();
         draw(figure, layout, &root).map_err(|e| ReportError::draw(figure.name, e))?;
-        root.present().map_err(|e| ReportError::draw(figure.name, e))?;
+        root.present()
+            .map_err(|e| ReportError::draw(figure.name, e))?;
     }
     Ok(svg)
 }
@@ -216,7 +236,11 @@ enum Layer {
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw<DB: DrawingBackend>(figure: &Figure, layout: &Layout, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+fn draw<DB: DrawingBackend>(
+    figure: &Figure,
+    layout: &Layout,
+    root: &DrawingArea<DB, Shift>,
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let (header, body) = root.split_vertically(Layout::HEADER_PX);
     draw_header(figure, &header)?;
@@ -230,15 +254,25 @@ fn draw<DB: DrawingBackend>(figure: &Figure, layout: &Layout, root: &DrawingArea
     Ok(())
 }
 
-fn draw_header<DB: DrawingBackend>(figure: &Figure, header: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-    header.draw_text(&figure.title, &(FAMILY, 26).into_font().color(&BLACK), (16, 8))?;
+fn draw_header<DB: DrawingBackend>(
+    figure: &Figure,
+    header: &DrawingArea<DB, Shift>,
+) -> DrawResult<DB> {
+    header.draw_text(
+        &figure.title,
+        &(FAMILY, 26).into_font().color(&BLACK),
+        (16, 8),
+    )?;
     let style = (FAMILY, 16).into_font().color(&BLACK);
     let (mut x, y) = (18i32, 50i32);
     for entry in &figure.key {
         let stroke = entry.color.stroke_width(3);
         match entry.glyph {
             Glyph::Line => header.draw(&PathElement::new(vec![(x, y), (x + 28, y)], stroke))?,
-            Glyph::ThinLine => header.draw(&PathElement::new(vec![(x, y), (x + 28, y)], entry.color.stroke_width(1)))?,
+            Glyph::ThinLine => header.draw(&PathElement::new(
+                vec![(x, y), (x + 28, y)],
+                entry.color.stroke_width(1),
+            ))?,
             Glyph::DashedLine => {
                 header.draw(&PathElement::new(vec![(x, y), (x + 10, y)], stroke))?;
                 header.draw(&PathElement::new(vec![(x + 18, y), (x + 28, y)], stroke))?;
@@ -246,14 +280,23 @@ fn draw_header<DB: DrawingBackend>(figure: &Figure, header: &DrawingArea<DB, Shi
             Glyph::Dot => header.draw(&Circle::new((x + 14, y), 5, entry.color.filled()))?,
         }
         x += 36;
-        header.draw_text(&entry.label, &style.pos(Pos::new(HPos::Left, VPos::Center)), (x, y))?;
+        header.draw_text(
+            &entry.label,
+            &style.pos(Pos::new(HPos::Left, VPos::Center)),
+            (x, y),
+        )?;
         let (w, _) = header.estimate_text_size(&entry.label, &style)?;
         x += w as i32 + 30;
     }
     Ok(())
 }
 
-fn draw_panel<DB: DrawingBackend>(figure: &Figure, panel: &Panel, layout: &Layout, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+fn draw_panel<DB: DrawingBackend>(
+    figure: &Figure,
+    panel: &Panel,
+    layout: &Layout,
+    area: &DrawingArea<DB, Shift>,
+) -> DrawResult<DB> {
     let (x0, x1) = figure.x_range;
     // A capture of one sample still gets a readable (if empty) second of axis.
     let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
@@ -283,10 +326,19 @@ fn draw_panel<DB: DrawingBackend>(figure: &Figure, panel: &Panel, layout: &Layou
         .bold_line_style(RGBColor(225, 225, 225))
         .light_line_style(RGBColor(245, 245, 245))
         .draw()?;
-    for event in figure.events.iter().filter(|e| e.time_s >= x0 && e.time_s <= x1) {
+    for event in figure
+        .events
+        .iter()
+        .filter(|e| e.time_s >= x0 && e.time_s <= x1)
+    {
         let line = [(event.time_s, y0), (event.time_s, y1)];
         if event.dashed {
-            chart.draw_series(DashedLineSeries::new(line, 9, 6, event.color.stroke_width(2)))?;
+            chart.draw_series(DashedLineSeries::new(
+                line,
+                9,
+                6,
+                event.color.stroke_width(2),
+            ))?;
         } else {
             chart.draw_series(LineSeries::new(line, event.color.stroke_width(1)))?;
         }
@@ -297,21 +349,35 @@ fn draw_panel<DB: DrawingBackend>(figure: &Figure, panel: &Panel, layout: &Layou
         if layer == Layer::Traces {
             for trace in &panel.traces {
                 for line in &trace.lines {
-                    chart.draw_series(LineSeries::new(line.iter().copied(), trace.color.stroke_width(trace.width_px)))?;
+                    chart.draw_series(LineSeries::new(
+                        line.iter().copied(),
+                        trace.color.stroke_width(trace.width_px),
+                    ))?;
                 }
             }
             continue;
         }
         let over_traces = layer == Layer::MarkersOver;
-        for markers in panel.markers.iter().filter(|m| m.over_traces == over_traces) {
+        for markers in panel
+            .markers
+            .iter()
+            .filter(|m| m.over_traces == over_traces)
+        {
             let radius = markers.radius((x0, x1), columns);
             let inside = markers.points.iter().filter(|(t, _)| *t >= x0 && *t <= x1);
             chart.draw_series(inside.map(|&p| Circle::new(p, radius, markers.color.filled())))?;
         }
     }
     if panel.is_empty() {
-        let style = (FAMILY, 18).into_font().color(&RGBColor(110, 110, 110)).pos(Pos::new(HPos::Center, VPos::Center));
-        chart.plotting_area().draw(&Text::new(panel.empty_note.clone(), (0.5 * (x0 + x1), 0.5 * (y0 + y1)), style))?;
+        let style = (FAMILY, 18)
+            .into_font()
+            .color(&RGBColor(110, 110, 110))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart.plotting_area().draw(&Text::new(
+            panel.empty_note.clone(),
+            (0.5 * (x0 + x1), 0.5 * (y0 + y1)),
+            style,
+        ))?;
     }
     Ok(())
 }

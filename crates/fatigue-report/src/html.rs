@@ -38,7 +38,12 @@ pub fn render(page: &Page<'_>) -> String {
     );
     html.push_str("<h2>Summary</h2>\n<table>\n");
     for row in page.summary {
-        let _ = writeln!(html, "<tr><th>{}</th><td>{}</td></tr>", escape(&row.label), escape(&row.value));
+        let _ = writeln!(
+            html,
+            "<tr><th>{}</th><td>{}</td></tr>",
+            escape(&row.label),
+            escape(&row.value)
+        );
     }
     html.push_str("</table>\n");
 
@@ -58,7 +63,12 @@ pub fn render(page: &Page<'_>) -> String {
     if !page.authored_layers.is_empty() {
         html.push_str("<h2>Authored layers</h2>\n<table>\n<tr><th>layer</th><th>size</th></tr>\n");
         for (name, bytes) in page.authored_layers {
-            let _ = writeln!(html, "<tr><td>{}</td><td>{:.1} kB</td></tr>", escape(name), *bytes as f64 / 1024.0);
+            let _ = writeln!(
+                html,
+                "<tr><td>{}</td><td>{:.1} kB</td></tr>",
+                escape(name),
+                *bytes as f64 / 1024.0
+            );
         }
         html.push_str("</table>\n");
     }

@@ -69,14 +69,22 @@ impl ReportOptions {
     fn validate(&self) -> Result<(), ReportError> {
         let bad = |what: String| Err(ReportError::Options(what));
         if !(600..=8000).contains(&self.width_px) {
-            return bad(format!("figure width {} px must be in 600..=8000", self.width_px));
+            return bad(format!(
+                "figure width {} px must be in 600..=8000",
+                self.width_px
+            ));
         }
         if !(150..=2000).contains(&self.panel_height_px) {
-            return bad(format!("panel height {} px must be in 150..=2000", self.panel_height_px));
+            return bad(format!(
+                "panel height {} px must be in 150..=2000",
+                self.panel_height_px
+            ));
         }
         if let Some(s) = self.mocap_scale_m {
             if !(s.is_finite() && s > 0.0) {
-                return bad(format!("mocap scale {s} m per unit must be a positive number"));
+                return bad(format!(
+                    "mocap scale {s} m per unit must be a positive number"
+                ));
             }
         }
         if let Some(t) = self.mocap_offset_s {
@@ -100,27 +108,45 @@ pub fn write_report(
 ) -> Result<Vec<PathBuf>, ReportError> {
     options.validate()?;
     if capture.channels.is_empty() {
-        return Err(ReportError::Empty(format!("{}: the capture has no channels to plot", capture.source.display())));
+        return Err(ReportError::Empty(format!(
+            "{}: the capture has no channels to plot",
+            capture.source.display()
+        )));
     }
     if params.frame_count() == 0 || !fatigue_physiology::series::is_positive(params.fps) {
-        return Err(ReportError::Empty("the frame parameters hold no frames to plot".into()));
+        return Err(ReportError::Empty(
+            "the frame parameters hold no frames to plot".into(),
+        ));
     }
     if let Some(bvh) = mocap.filter(|b| b.frame_count() == 0) {
-        return Err(ReportError::Empty(format!("{}: the mocap take has no frames", bvh.source.display())));
+        return Err(ReportError::Empty(format!(
+            "{}: the mocap take has no frames",
+            bvh.source.display()
+        )));
     }
     font::ensure_registered()?;
     output::prepare_folder(out)?;
 
-    let layout = Layout { width_px: options.width_px, panel_height_px: options.panel_height_px };
-    let mut figures = vec![figures::raw::figure(capture, features, &layout), figures::derived::figure(features, params, &figures::tag_times(capture), &layout)];
+    let layout = Layout {
+        width_px: options.width_px,
+        panel_height_px: options.panel_height_px,
+    };
+    let mut figures = vec![
+        figures::raw::figure(capture, features, &layout),
+        figures::derived::figure(features, params, &figures::tag_times(capture), &layout),
+    ];
     let mut motion_summary = None;
     if let Some(bvh) = mocap {
         let placement = figures::motion::Placement {
-            offset_s: options.mocap_offset_s.or(features.mocap_start_s).unwrap_or(0.0),
+            offset_s: options
+                .mocap_offset_s
+                .or(features.mocap_start_s)
+                .unwrap_or(0.0),
             scale_m: options.mocap_scale_m,
             head_joint: options.head_joint.clone(),
         };
-        let (figure, summary) = figures::motion::figure(capture, features, bvh, &placement, &layout);
+        let (figure, summary) =
+            figures::motion::figure(capture, features, bvh, &placement, &layout);
         figures.push(figure);
         motion_summary = Some(summary);
     }
@@ -129,15 +155,35 @@ pub fn write_report(
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let mut plots = Vec::new();
     for figure in &figures {
-        let (png, svg) = (format!("{}.png", figure.name), format!("{}.svg", figure.name));
+        let (png, svg) = (
+            format!("{}.png", figure.name),
+            format!("{}.svg", figure.name),
+        );
         files.push((png.clone(), figure::render_png(figure, &layout)?));
-        files.push((svg.clone(), figure::render_svg(figure, &layout)?.into_bytes()));
+        files.push((
+            svg.clone(),
+            figure::render_svg(figure, &layout)?.into_bytes(),
+        ));
         let (width_px, height_px) = layout.size_of(figure);
-        plots.push(html::PlotRef { title: figure.title.clone(), png, svg, width_px, height_px });
+        plots.push(html::PlotRef {
+            title: figure.title.clone(),
+            png,
+            svg,
+            width_px,
+            height_px,
+        });
     }
-    let title = options.title.clone().unwrap_or_else(|| default_title(capture));
+    let title = options
+        .title
+        .clone()
+        .unwrap_or_else(|| default_title(capture));
     let summary = summary::rows(capture, features, params, motion_summary.as_ref());
-    let warnings: Vec<String> = features.warnings.iter().chain(&params.warnings).cloned().collect();
+    let warnings: Vec<String> = features
+        .warnings
+        .iter()
+        .chain(&params.warnings)
+        .cloned()
+        .collect();
     let page = html::Page {
         title: &title,
         summary: &summary,
@@ -148,11 +194,17 @@ pub fn write_report(
     };
     files.push((REPORT_HTML.to_string(), html::render(&page).into_bytes()));
 
-    files.iter().map(|(name, bytes)| output::write_atomically(out, name, bytes)).collect()
+    files
+        .iter()
+        .map(|(name, bytes)| output::write_atomically(out, name, bytes))
+        .collect()
 }
 
 fn default_title(capture: &Capture) -> String {
-    let name = capture.source.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| capture.source.display().to_string());
+    let name = capture
+        .source
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| capture.source.display().to_string());
     format!("Fatigue report: {name}")
 }
-

@@ -9,8 +9,8 @@ use super::chest::{author_points, FramePoints, PointsTrack};
 use super::ShotBasics;
 use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
-use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
 use fatigue_physiology::FrameParams;
+use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
 use glam::{DMat4, Vec3};
 use indicatif::ProgressBar;
 
@@ -38,69 +38,208 @@ pub fn anatomy_root(parent: &str) -> String {
 }
 
 #[allow(clippy::too_many_arguments)]
-pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, parent: &str, organs: Vec<Organ<'_>>, binding: Option<&OrganBinding>, plan: &ClipPlan, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn write(
+    pxr: &Pxr<'_>,
+    staged: &mut StagedOutput,
+    file: &str,
+    basics: &ShotBasics,
+    parent: &str,
+    organs: Vec<Organ<'_>>,
+    binding: Option<&OrganBinding>,
+    plan: &ClipPlan,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     let root = anatomy_root(parent);
     let prim_of = |organ: &Organ<'_>| format!("{root}/{}", organ.name);
     let mut statics = Vec::new();
     let mut tracks = Vec::new();
     for organ in organs {
         let prim = prim_of(&organ);
-        let Organ { name: _, face_vertex_counts, face_vertex_indices, color, rest_points, animated } = organ;
+        let Organ {
+            name: _,
+            face_vertex_counts,
+            face_vertex_indices,
+            color,
+            rest_points,
+            animated,
+        } = organ;
         let is_animated = animated.is_some();
         if let Some(animated) = animated {
-            tracks.push(PointsTrack { mesh_path: prim.clone(), point_count: rest_points.len(), evaluate: animated });
+            tracks.push(PointsTrack {
+                mesh_path: prim.clone(),
+                point_count: rest_points.len(),
+                evaluate: animated,
+            });
         }
-        statics.push((prim, face_vertex_counts, face_vertex_indices, color, rest_points, is_animated));
+        statics.push((
+            prim,
+            face_vertex_counts,
+            face_vertex_indices,
+            color,
+            rest_points,
+            is_animated,
+        ));
     }
     let clipped = plan.chunked();
     let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
         layer.over(pxr, parent)?;
         layer.prim(pxr, &root, Specifier::Def, Some("Xform"))?;
-        let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-        layer.attribute_with_default(pxr, &root, "purpose", "token", &uniform, Value::Token("guide"))?;
+        let uniform = AttrOptions {
+            variability: Some(Variability::Uniform),
+            ..Default::default()
+        };
+        layer.attribute_with_default(
+            pxr,
+            &root,
+            "purpose",
+            "token",
+            &uniform,
+            Value::Token("guide"),
+        )?;
         if let Some(b) = binding {
             layer.prepend_api_schemas(pxr, &root, &["SkelBindingAPI"])?;
             layer.relationship(pxr, &root, "skel:skeleton", &[&b.skeleton])?;
         }
         for (prim, counts, indices, color, rest, animated) in &statics {
             layer.prim(pxr, prim, Specifier::Def, Some("Mesh"))?;
-            layer.attribute_with_default(pxr, prim, "faceVertexCounts", "int[]", &AttrOptions::default(), Value::IntArray(counts))?;
-            layer.attribute_with_default(pxr, prim, "faceVertexIndices", "int[]", &AttrOptions::default(), Value::IntArray(indices))?;
+            layer.attribute_with_default(
+                pxr,
+                prim,
+                "faceVertexCounts",
+                "int[]",
+                &AttrOptions::default(),
+                Value::IntArray(counts),
+            )?;
+            layer.attribute_with_default(
+                pxr,
+                prim,
+                "faceVertexIndices",
+                "int[]",
+                &AttrOptions::default(),
+                Value::IntArray(indices),
+            )?;
             // A default in the layer holding clip metadata would beat the clips: animated
             // organs then take their points from the clips alone.
             if !(clipped && *animated) {
-                layer.attribute_with_default(pxr, prim, "points", "point3f[]", &AttrOptions::default(), Value::Vec3fArray(rest))?;
+                layer.attribute_with_default(
+                    pxr,
+                    prim,
+                    "points",
+                    "point3f[]",
+                    &AttrOptions::default(),
+                    Value::Vec3fArray(rest),
+                )?;
             }
-            layer.attribute_with_default(pxr, prim, "subdivisionScheme", "token", &uniform, Value::Token("none"))?;
+            layer.attribute_with_default(
+                pxr,
+                prim,
+                "subdivisionScheme",
+                "token",
+                &uniform,
+                Value::Token("none"),
+            )?;
             let color = [Vec3::from(*color)];
-            layer.attribute_with_default(pxr, prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::Vec3fArray(&color))?;
+            layer.attribute_with_default(
+                pxr,
+                prim,
+                "primvars:displayColor",
+                "color3f[]",
+                &AttrOptions {
+                    interpolation: Some("constant"),
+                    ..Default::default()
+                },
+                Value::Vec3fArray(&color),
+            )?;
             // Breathing grows the lungs by a few percent: pad the rest extent by 20%.
             let [lo, hi] = extent_of(rest);
             let pad = (hi - lo) * 0.2;
-            layer.attribute_with_default(pxr, prim, "extent", "float3[]", &AttrOptions::default(), Value::Vec3fArray(&[lo - pad, hi + pad]))?;
+            layer.attribute_with_default(
+                pxr,
+                prim,
+                "extent",
+                "float3[]",
+                &AttrOptions::default(),
+                Value::Vec3fArray(&[lo - pad, hi + pad]),
+            )?;
             if let Some(b) = binding {
                 layer.prepend_api_schemas(pxr, prim, &["SkelBindingAPI"])?;
-                let constant = |size| AttrOptions { interpolation: Some("constant"), element_size: Some(size), ..Default::default() };
-                layer.attribute_with_default(pxr, prim, "primvars:skel:jointIndices", "int[]", &constant(1), Value::IntArray(&[b.chest_joint]))?;
-                layer.attribute_with_default(pxr, prim, "primvars:skel:jointWeights", "float[]", &constant(1), Value::FloatArray(&[1.0]))?;
-                layer.attribute_with_default(pxr, prim, "primvars:skel:geomBindTransform", "matrix4d", &AttrOptions::default(), Value::Matrix4d(&b.geom_bind_transform))?;
+                let constant = |size| AttrOptions {
+                    interpolation: Some("constant"),
+                    element_size: Some(size),
+                    ..Default::default()
+                };
+                layer.attribute_with_default(
+                    pxr,
+                    prim,
+                    "primvars:skel:jointIndices",
+                    "int[]",
+                    &constant(1),
+                    Value::IntArray(&[b.chest_joint]),
+                )?;
+                layer.attribute_with_default(
+                    pxr,
+                    prim,
+                    "primvars:skel:jointWeights",
+                    "float[]",
+                    &constant(1),
+                    Value::FloatArray(&[1.0]),
+                )?;
+                layer.attribute_with_default(
+                    pxr,
+                    prim,
+                    "primvars:skel:geomBindTransform",
+                    "matrix4d",
+                    &AttrOptions::default(),
+                    Value::Matrix4d(&b.geom_bind_transform),
+                )?;
             }
         }
         Ok(())
     };
     let prims: Vec<String> = tracks.iter().map(|t| t.mesh_path.clone()).collect();
-    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| author_points(pxr, layer, &tracks, dense_frames(&frames, basics.frame_count), progress);
-    write_heavy_layer(pxr, staged, basics, "anatomy", file, plan, &prims, &mut write_static, &mut write_samples)
+    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| {
+        author_points(
+            pxr,
+            layer,
+            &tracks,
+            dense_frames(&frames, basics.frame_count),
+            progress,
+        )
+    };
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "anatomy",
+        file,
+        plan,
+        &prims,
+        &mut write_static,
+        &mut write_samples,
+    )
 }
 
 pub fn extent_of(points: &[Vec3]) -> [Vec3; 2] {
-    let lo = points.iter().copied().fold(Vec3::splat(f32::INFINITY), Vec3::min);
-    let hi = points.iter().copied().fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
-    if points.is_empty() { [Vec3::ZERO; 2] } else { [lo, hi] }
+    let lo = points
+        .iter()
+        .copied()
+        .fold(Vec3::splat(f32::INFINITY), Vec3::min);
+    let hi = points
+        .iter()
+        .copied()
+        .fold(Vec3::splat(f32::NEG_INFINITY), Vec3::max);
+    if points.is_empty() {
+        [Vec3::ZERO; 2]
+    } else {
+        [lo, hi]
+    }
 }
 
 /// Lung and heart organs get per-frame points; rib cage and spine stay at rest.
-pub fn organs_of<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a FrameParams) -> Vec<Organ<'a>> {
+pub fn organs_of<'a>(
+    anatomy: &'a fatigue_rig::organs::Anatomy,
+    params: &'a FrameParams,
+) -> Vec<Organ<'a>> {
     // One deformation a frame serves every animated organ of that frame.
     let cache = std::sync::Arc::new(FrameCache::default());
     anatomy
@@ -118,7 +257,9 @@ pub fn organs_of<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a Fram
                 rest_points: organ.points.clone(),
                 animated: animated.then(|| {
                     Box::new(move |f: usize, out: &mut [Vec3]| {
-                        let organs = cache.get(f, || anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f]));
+                        let organs = cache.get(f, || {
+                            anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f])
+                        });
                         out.copy_from_slice(&organs[k].points);
                     }) as FramePoints<'a>
                 }),
@@ -131,14 +272,25 @@ pub fn organs_of<'a>(anatomy: &'a fatigue_rig::organs::Anatomy, params: &'a Fram
 /// organ track in turn: keeping the last few hundred frames covers a batch for all tracks.
 #[derive(Default)]
 struct FrameCache {
-    frames: std::sync::Mutex<std::collections::BTreeMap<usize, std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>>>>,
+    frames: std::sync::Mutex<
+        std::collections::BTreeMap<usize, std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>>>,
+    >,
 }
 
 impl FrameCache {
     const KEEP: usize = 256;
 
-    fn get(&self, frame: usize, make: impl FnOnce() -> Vec<fatigue_rig::organs::OrganMesh>) -> std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>> {
-        if let Some(hit) = self.frames.lock().unwrap_or_else(|e| e.into_inner()).get(&frame) {
+    fn get(
+        &self,
+        frame: usize,
+        make: impl FnOnce() -> Vec<fatigue_rig::organs::OrganMesh>,
+    ) -> std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>> {
+        if let Some(hit) = self
+            .frames
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&frame)
+        {
             return hit.clone();
         }
         let made = std::sync::Arc::new(make());
@@ -152,9 +304,12 @@ impl FrameCache {
 
 /// "lung_left" -> "LungLeft" (prim names in the USD naming style).
 fn organ_prim_name(name: &str) -> String {
-    name.split('_').map(|w| {
-        let mut c = w.chars();
-        c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
-    }).collect()
+    name.split('_')
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect()
 }
-

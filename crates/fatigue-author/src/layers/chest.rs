@@ -7,11 +7,11 @@
 //! heartbeat) whose weights ride in the character's SkelAnimation.
 
 use super::ShotBasics;
+use super::{face, motion};
 use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
-use fatigue_pxr::{AttrOptions, Pxr, PxrError, Specifier, Value, Variability};
-use super::{face, motion};
 use fatigue_physiology::FrameParams;
+use fatigue_pxr::{AttrOptions, Pxr, PxrError, Specifier, Value, Variability};
 use fatigue_rig::Character;
 use glam::Vec3;
 use indicatif::ProgressBar;
@@ -34,12 +34,27 @@ const BATCH: usize = 64;
 
 /// Declare `points` on every track's prim and author its samples for `frames` (an empty
 /// range declares only: a clip manifest).
-pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[PointsTrack<'_>], frames: std::ops::Range<usize>, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn author_points(
+    pxr: &Pxr<'_>,
+    layer: &fatigue_pxr::Layer<'_>,
+    tracks: &[PointsTrack<'_>],
+    frames: std::ops::Range<usize>,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     for track in tracks {
         layer.over(pxr, &track.mesh_path)?;
-        layer.attribute(pxr, &track.mesh_path, "points", "point3f[]", &AttrOptions::default())?;
+        layer.attribute(
+            pxr,
+            &track.mesh_path,
+            "points",
+            "point3f[]",
+            &AttrOptions::default(),
+        )?;
     }
-    let paths: Vec<_> = tracks.iter().map(|t| layer.attribute_path(pxr, &t.mesh_path, "points")).collect::<Result<_, _>>()?;
+    let paths: Vec<_> = tracks
+        .iter()
+        .map(|t| layer.attribute_path(pxr, &t.mesh_path, "points"))
+        .collect::<Result<_, _>>()?;
     let frame_list: Vec<usize> = frames.collect();
     for batch in frame_list.chunks(BATCH) {
         for (track, attr) in tracks.iter().zip(&paths) {
@@ -65,7 +80,17 @@ pub fn author_points(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, tracks: &[Po
 /// The chest layer (or any layer of point tracks), straight or in value clips.
 /// `extra` goes into customLayerData (the rest volumes the displacements are relative to).
 #[allow(clippy::too_many_arguments)]
-pub fn write_points_layer(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, name: &str, tracks: &[PointsTrack<'_>], extra: Option<serde_json::Value>, plan: &ClipPlan, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn write_points_layer(
+    pxr: &Pxr<'_>,
+    staged: &mut StagedOutput,
+    file: &str,
+    basics: &ShotBasics,
+    name: &str,
+    tracks: &[PointsTrack<'_>],
+    extra: Option<serde_json::Value>,
+    plan: &ClipPlan,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     let prims: Vec<String> = tracks.iter().map(|t| t.mesh_path.clone()).collect();
     let mut write_static = |layer: &fatigue_pxr::Layer<'_>| -> Result<(), PxrError> {
         layer.set_metadata(pxr, &basics.metadata(name, extra.clone()))?;
@@ -74,8 +99,26 @@ pub fn write_points_layer(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, 
         }
         Ok(())
     };
-    let mut write_samples = |layer: &fatigue_pxr::Layer<'_>, frames: std::ops::Range<usize>| author_points(pxr, layer, tracks, dense_frames(&frames, basics.frame_count), progress);
-    write_heavy_layer(pxr, staged, basics, name, file, plan, &prims, &mut write_static, &mut write_samples)
+    let mut write_samples = |layer: &fatigue_pxr::Layer<'_>, frames: std::ops::Range<usize>| {
+        author_points(
+            pxr,
+            layer,
+            tracks,
+            dense_frames(&frames, basics.frame_count),
+            progress,
+        )
+    };
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        name,
+        file,
+        plan,
+        &prims,
+        &mut write_static,
+        &mut write_samples,
+    )
 }
 
 /// A blend-shape target to add to a mesh: sparse offsets in rest space.
@@ -87,7 +130,13 @@ pub struct ShapeTarget {
 
 /// Define BlendShape targets under `mesh_path` and bind the mesh's complete list
 /// (existing names first, then ours): `skel:blendShapes` is one array, it does not merge.
-pub fn author_blend_shapes(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, mesh_path: &str, existing: &[(String, String)], added: &[ShapeTarget]) -> Result<Vec<String>, PxrError> {
+pub fn author_blend_shapes(
+    pxr: &Pxr<'_>,
+    layer: &fatigue_pxr::Layer<'_>,
+    mesh_path: &str,
+    existing: &[(String, String)],
+    added: &[ShapeTarget],
+) -> Result<Vec<String>, PxrError> {
     layer.over(pxr, mesh_path)?;
     layer.prepend_api_schemas(pxr, mesh_path, &["SkelBindingAPI"])?;
     let mut names: Vec<String> = existing.iter().map(|(n, _)| n.clone()).collect();
@@ -95,12 +144,42 @@ pub fn author_blend_shapes(pxr: &Pxr<'_>, layer: &fatigue_pxr::Layer<'_>, mesh_p
     for shape in added {
         let prim = format!("{mesh_path}/{}", shape.name);
         layer.prim(pxr, &prim, Specifier::Def, Some("BlendShape"))?;
-        layer.attribute_with_default(pxr, &prim, "offsets", "vector3f[]", &AttrOptions { variability: Some(Variability::Uniform), ..Default::default() }, Value::Vec3fArray(&shape.offsets))?;
-        layer.attribute_with_default(pxr, &prim, "pointIndices", "int[]", &AttrOptions { variability: Some(Variability::Uniform), ..Default::default() }, Value::IntArray(&shape.point_indices))?;
+        layer.attribute_with_default(
+            pxr,
+            &prim,
+            "offsets",
+            "vector3f[]",
+            &AttrOptions {
+                variability: Some(Variability::Uniform),
+                ..Default::default()
+            },
+            Value::Vec3fArray(&shape.offsets),
+        )?;
+        layer.attribute_with_default(
+            pxr,
+            &prim,
+            "pointIndices",
+            "int[]",
+            &AttrOptions {
+                variability: Some(Variability::Uniform),
+                ..Default::default()
+            },
+            Value::IntArray(&shape.point_indices),
+        )?;
         names.push(shape.name.clone());
         targets.push(prim);
     }
-    layer.attribute_with_default(pxr, mesh_path, "skel:blendShapes", "token[]", &AttrOptions { variability: Some(Variability::Uniform), ..Default::default() }, Value::TokenArray(&names))?;
+    layer.attribute_with_default(
+        pxr,
+        mesh_path,
+        "skel:blendShapes",
+        "token[]",
+        &AttrOptions {
+            variability: Some(Variability::Uniform),
+            ..Default::default()
+        },
+        Value::TokenArray(&names),
+    )?;
     let target_refs: Vec<&str> = targets.iter().map(String::as_str).collect();
     layer.relationship(pxr, mesh_path, "skel:blendShapeTargets", &target_refs)?;
     Ok(names)
@@ -121,7 +200,14 @@ const HEART_SHAPE_ML: f32 = 70.0;
 /// `--chest blendshapes`: three sparse targets per mesh, weights in the SkelAnimation.
 /// USD arrays do not merge across layers, so this layer carries the complete lists
 /// (the face's channels too): muting it falls back to the face layer's lists.
-pub fn write_blend_shapes_layer(pxr: &Pxr<'_>, path: &std::path::Path, basics: &ShotBasics, skel_root: &str, shapes: &BlendShapeInputs<'_>, params: &FrameParams) -> Result<(), PxrError> {
+pub fn write_blend_shapes_layer(
+    pxr: &Pxr<'_>,
+    path: &std::path::Path,
+    basics: &ShotBasics,
+    skel_root: &str,
+    shapes: &BlendShapeInputs<'_>,
+    params: &FrameParams,
+) -> Result<(), PxrError> {
     let layer = basics.create_layer(pxr, path, "chest")?;
     let mut channels: Vec<String> = shapes.face_channels.to_vec();
     for (i, model) in shapes.models {
@@ -133,11 +219,23 @@ pub fn write_blend_shapes_layer(pxr: &Pxr<'_>, path: &std::path::Path, basics: &
             offsets: sparse.iter().map(|(_, d)| *d * scale).collect(),
         };
         let targets = vec![
-            to_target("fatigueChestExpand", &basis.rib_per_litre, CHEST_SHAPE_LITRES),
-            to_target("fatigueAbdomenOut", &basis.abdomen_per_litre, CHEST_SHAPE_LITRES),
+            to_target(
+                "fatigueChestExpand",
+                &basis.rib_per_litre,
+                CHEST_SHAPE_LITRES,
+            ),
+            to_target(
+                "fatigueAbdomenOut",
+                &basis.abdomen_per_litre,
+                CHEST_SHAPE_LITRES,
+            ),
             to_target("fatigueHeartbeat", &basis.heart_per_ml, HEART_SHAPE_ML),
         ];
-        let mut existing: Vec<(String, String)> = mesh.blend_shapes.iter().map(|b| (b.name.clone(), b.path.clone())).collect();
+        let mut existing: Vec<(String, String)> = mesh
+            .blend_shapes
+            .iter()
+            .map(|b| (b.name.clone(), b.path.clone()))
+            .collect();
         if let Some((_, added)) = shapes.face_added.iter().find(|(m, _)| m == i) {
             existing.extend(added.iter().cloned());
         }
@@ -153,7 +251,9 @@ pub fn write_blend_shapes_layer(pxr: &Pxr<'_>, path: &std::path::Path, basics: &
     let weights = |f: usize, out: &mut [f32]| {
         for (w, name) in out.iter_mut().zip(&channels) {
             *w = match name.as_str() {
-                "fatigueChestExpand" | "fatigueAbdomenOut" => (params.lung_volume_l[f] - lung_rest) / CHEST_SHAPE_LITRES,
+                "fatigueChestExpand" | "fatigueAbdomenOut" => {
+                    (params.lung_volume_l[f] - lung_rest) / CHEST_SHAPE_LITRES
+                }
                 "fatigueHeartbeat" => (params.heart_volume_ml[f] - heart_rest) / HEART_SHAPE_ML,
                 other => match face::channel_of(other) {
                     Some(face::FaceChannel::Mouth) => params.mouth_open[f].clamp(0.0, 1.0),
@@ -168,4 +268,3 @@ pub fn write_blend_shapes_layer(pxr: &Pxr<'_>, path: &std::path::Path, basics: &
     layer.save()?;
     Ok(())
 }
-

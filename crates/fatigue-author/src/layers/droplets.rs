@@ -29,7 +29,13 @@ pub struct DropletOptions {
 
 impl Default for DropletOptions {
     fn default() -> Self {
-        DropletOptions { pool: 400, glands_for_full_pool: 60.0, max_width_m: 0.0025, slide_speed_m_per_s: 0.012, seed: 7 }
+        DropletOptions {
+            pool: 400,
+            glands_for_full_pool: 60.0,
+            max_width_m: 0.0025,
+            slide_speed_m_per_s: 0.012,
+            seed: 7,
+        }
     }
 }
 
@@ -94,7 +100,9 @@ fn sites(mesh: &Mesh, mask: &[f32], options: &DropletOptions) -> Vec<Site> {
     (0..options.pool)
         .map(|i| {
             let pick = rng.unit();
-            let t = cumulative.partition_point(|&c| c < pick).min(triangles.len() - 1);
+            let t = cumulative
+                .partition_point(|&c| c < pick)
+                .min(triangles.len() - 1);
             let tri = triangles[t].0;
             let (mut u, mut v) = (rng.unit(), rng.unit());
             if u + v > 1.0 {
@@ -104,24 +112,73 @@ fn sites(mesh: &Mesh, mask: &[f32], options: &DropletOptions) -> Vec<Site> {
             let [a, b, c] = tri.map(|i| mesh.points[i]);
             let position = a * w + b * u + c * v;
             let normal = (b - a).cross(c - a).normalize_or_zero();
-            let nearest_vertex = if w >= u && w >= v { tri[0] } else if u >= v { tri[1] } else { tri[2] };
-            Site { position, normal, nearest_vertex, period_s: 6.0 + 10.0 * rng.unit(), phase_s: 16.0 * rng.unit(), rank: ranks[i] }
+            let nearest_vertex = if w >= u && w >= v {
+                tri[0]
+            } else if u >= v {
+                tri[1]
+            } else {
+                tri[2]
+            };
+            Site {
+                position,
+                normal,
+                nearest_vertex,
+                period_s: 6.0 + 10.0 * rng.unit(),
+                phase_s: 16.0 * rng.unit(),
+                rank: ranks[i],
+            }
         })
         .collect()
 }
 
 #[allow(clippy::too_many_arguments)]
-pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, parent: &str, mesh: &Mesh, sweat_mask: &[f32], params: &FrameParams, up: UpAxis, options: &DropletOptions, plan: &ClipPlan, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn write(
+    pxr: &Pxr<'_>,
+    staged: &mut StagedOutput,
+    file: &str,
+    basics: &ShotBasics,
+    parent: &str,
+    mesh: &Mesh,
+    sweat_mask: &[f32],
+    params: &FrameParams,
+    up: UpAxis,
+    options: &DropletOptions,
+    plan: &ClipPlan,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     let prim = format!("{parent}/FatigueSweatDroplets");
     let sites = sites(mesh, sweat_mask, options);
     let to_units = 1.0 / basics.meters_per_unit as f32;
     let down = -up.vector();
-    let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
+    let uniform = AttrOptions {
+        variability: Some(Variability::Uniform),
+        ..Default::default()
+    };
     let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
         layer.over(pxr, parent)?;
         layer.prim(pxr, &prim, Specifier::Def, Some("Points"))?;
-        layer.attribute_with_default(pxr, &prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::Vec3fArray(&[Vec3::new(0.9, 0.93, 0.95)]))?;
-        layer.attribute_with_default(pxr, &prim, "primvars:displayOpacity", "float[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::FloatArray(&[0.45]))?;
+        layer.attribute_with_default(
+            pxr,
+            &prim,
+            "primvars:displayColor",
+            "color3f[]",
+            &AttrOptions {
+                interpolation: Some("constant"),
+                ..Default::default()
+            },
+            Value::Vec3fArray(&[Vec3::new(0.9, 0.93, 0.95)]),
+        )?;
+        layer.attribute_with_default(
+            pxr,
+            &prim,
+            "primvars:displayOpacity",
+            "float[]",
+            &AttrOptions {
+                interpolation: Some("constant"),
+                ..Default::default()
+            },
+            Value::FloatArray(&[0.45]),
+        )?;
         if let Some(skin) = &mesh.skinning {
             layer.prepend_api_schemas(pxr, &prim, &["SkelBindingAPI"])?;
             layer.relationship(pxr, &prim, "skel:skeleton", &[&skin.skeleton])?;
@@ -129,37 +186,91 @@ pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &Shot
             let mut indices = Vec::with_capacity(sites.len() * size);
             let mut weights = Vec::with_capacity(sites.len() * size);
             for s in &sites {
-                indices.extend_from_slice(&skin.joint_indices[s.nearest_vertex * size..(s.nearest_vertex + 1) * size]);
-                weights.extend_from_slice(&skin.joint_weights[s.nearest_vertex * size..(s.nearest_vertex + 1) * size]);
+                indices.extend_from_slice(
+                    &skin.joint_indices[s.nearest_vertex * size..(s.nearest_vertex + 1) * size],
+                );
+                weights.extend_from_slice(
+                    &skin.joint_weights[s.nearest_vertex * size..(s.nearest_vertex + 1) * size],
+                );
             }
-            let per_vertex = AttrOptions { interpolation: Some("vertex"), element_size: Some(size as i32), ..Default::default() };
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:jointIndices", "int[]", &per_vertex, Value::IntArray(&indices))?;
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:jointWeights", "float[]", &per_vertex, Value::FloatArray(&weights))?;
-            layer.attribute_with_default(pxr, &prim, "primvars:skel:geomBindTransform", "matrix4d", &AttrOptions::default(), Value::Matrix4d(&skin.geom_bind_transform))?;
+            let per_vertex = AttrOptions {
+                interpolation: Some("vertex"),
+                element_size: Some(size as i32),
+                ..Default::default()
+            };
+            layer.attribute_with_default(
+                pxr,
+                &prim,
+                "primvars:skel:jointIndices",
+                "int[]",
+                &per_vertex,
+                Value::IntArray(&indices),
+            )?;
+            layer.attribute_with_default(
+                pxr,
+                &prim,
+                "primvars:skel:jointWeights",
+                "float[]",
+                &per_vertex,
+                Value::FloatArray(&weights),
+            )?;
+            layer.attribute_with_default(
+                pxr,
+                &prim,
+                "primvars:skel:geomBindTransform",
+                "matrix4d",
+                &AttrOptions::default(),
+                Value::Matrix4d(&skin.geom_bind_transform),
+            )?;
             if let Some(joints) = &skin.joints {
-                layer.attribute_with_default(pxr, &prim, "skel:joints", "token[]", &uniform, Value::TokenArray(joints))?;
+                layer.attribute_with_default(
+                    pxr,
+                    &prim,
+                    "skel:joints",
+                    "token[]",
+                    &uniform,
+                    Value::TokenArray(joints),
+                )?;
             }
         }
         Ok(())
     };
-    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| -> Result<(), PxrError> {
+    let mut write_samples = |layer: &Layer<'_>,
+                             frames: std::ops::Range<usize>|
+     -> Result<(), PxrError> {
         layer.over(pxr, &prim)?;
         layer.attribute(pxr, &prim, "points", "point3f[]", &AttrOptions::default())?;
-        layer.attribute(pxr, &prim, "widths", "float[]", &AttrOptions { interpolation: Some("vertex"), ..Default::default() })?;
+        layer.attribute(
+            pxr,
+            &prim,
+            "widths",
+            "float[]",
+            &AttrOptions {
+                interpolation: Some("vertex"),
+                ..Default::default()
+            },
+        )?;
         let points_attr = layer.attribute_path(pxr, &prim, "points")?;
         let widths_attr = layer.attribute_path(pxr, &prim, "widths")?;
         let mut points = vec![Vec3::ZERO; sites.len()];
         let mut widths = vec![0.0f32; sites.len()];
         for f in dense_frames(&frames, basics.frame_count) {
             let t = params.time_of(f) as f32;
-            let visible = ((params.active_glands[f] / options.glands_for_full_pool).clamp(0.0, 1.0) * sites.len() as f32).round() as usize;
+            let visible = ((params.active_glands[f] / options.glands_for_full_pool).clamp(0.0, 1.0)
+                * sites.len() as f32)
+                .round() as usize;
             for (i, s) in sites.iter().enumerate() {
                 let age = (t + s.phase_s).rem_euclid(s.period_s) / s.period_s;
                 // First half of a cycle the bead grows; second half it runs down the skin.
                 let grow = (age * 2.0).min(1.0).sqrt();
                 let slide = (age - 0.5).max(0.0) * s.period_s * options.slide_speed_m_per_s;
-                points[i] = s.position + (s.normal * 0.3 * options.max_width_m + down * slide) * to_units;
-                widths[i] = if s.rank < visible { grow * options.max_width_m * to_units } else { 0.0 };
+                points[i] =
+                    s.position + (s.normal * 0.3 * options.max_width_m + down * slide) * to_units;
+                widths[i] = if s.rank < visible {
+                    grow * options.max_width_m * to_units
+                } else {
+                    0.0
+                };
             }
             layer.set_time_sample(pxr, &points_attr, f as f64, Value::Vec3fArray(&points))?;
             layer.set_time_sample(pxr, &widths_attr, f as f64, Value::FloatArray(&widths))?;
@@ -167,5 +278,15 @@ pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &Shot
         }
         Ok(())
     };
-    write_heavy_layer(pxr, staged, basics, "droplets", file, plan, std::slice::from_ref(&prim), &mut write_static, &mut write_samples)
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "droplets",
+        file,
+        plan,
+        std::slice::from_ref(&prim),
+        &mut write_static,
+        &mut write_samples,
+    )
 }

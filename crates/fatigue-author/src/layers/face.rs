@@ -5,16 +5,23 @@
 //! from the face regions. Weights ride in the character's SkelAnimation.
 
 use super::chest::{author_blend_shapes, ShapeTarget};
-use fatigue_rig::regions::MeshRegions;
-use glam::Vec3;
 use super::ShotBasics;
 use fatigue_physiology::FrameParams;
 use fatigue_pxr::{Pxr, PxrError};
+use fatigue_rig::regions::MeshRegions;
 use fatigue_rig::Mesh;
+use glam::Vec3;
 use std::path::Path;
 
 pub const MOUTH_NAMES: [&str; 5] = ["jawOpen", "mouthOpen", "JawOpen", "MouthOpen", "mouth_open"];
-pub const NOSTRIL_NAMES: [&str; 6] = ["nostrilFlare", "NostrilFlare", "noseFlare", "nostril_flare", "noseSneerLeft", "noseSneerRight"];
+pub const NOSTRIL_NAMES: [&str; 6] = [
+    "nostrilFlare",
+    "NostrilFlare",
+    "noseFlare",
+    "nostril_flare",
+    "noseSneerLeft",
+    "noseSneerRight",
+];
 
 /// Which channel a blend-shape name is driven by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +61,11 @@ pub fn write(
     let layer = basics.create_layer(pxr, path, "face")?;
     let mut channel_names: Vec<String> = Vec::new();
     for (i, mesh) in meshes.iter().enumerate() {
-        let existing: Vec<(String, String)> = mesh.blend_shapes.iter().map(|b| (b.name.clone(), b.path.clone())).collect();
+        let existing: Vec<(String, String)> = mesh
+            .blend_shapes
+            .iter()
+            .map(|b| (b.name.clone(), b.path.clone()))
+            .collect();
         for (name, _) in &existing {
             if channel_of(name).is_some() && !channel_names.contains(name) {
                 channel_names.push(name.clone());
@@ -104,14 +115,20 @@ pub fn shapes_from_regions(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -
         for (i, p) in mesh.points.iter().enumerate() {
             let below = (mouth_centre - *p).dot(up);
             // The lower lip and chin drop about 1.5 cm with the jaw; the upper lip stays.
-            let w = r.mouth[i].max(r.face[i] * fatigue_rig::geometry::smoothstep(0.0, 0.02 * to_units, below) * 0.8);
+            let w = r.mouth[i].max(
+                r.face[i] * fatigue_rig::geometry::smoothstep(0.0, 0.02 * to_units, below) * 0.8,
+            );
             if w > 1e-3 && below > -0.004 * to_units {
                 idx.push(i as i32);
                 off.push(-up * (0.015 * to_units * w));
             }
         }
         if !idx.is_empty() {
-            shapes.push(ShapeTarget { name: "jawOpen".into(), point_indices: idx, offsets: off });
+            shapes.push(ShapeTarget {
+                name: "jawOpen".into(),
+                point_indices: idx,
+                offsets: off,
+            });
         }
     }
     if let Some(nose_centre) = weighted_centre(&r.nostrils) {
@@ -124,9 +141,12 @@ pub fn shapes_from_regions(mesh: &Mesh, r: &MeshRegions, meters_per_unit: f64) -
             }
         }
         if !idx.is_empty() {
-            shapes.push(ShapeTarget { name: "nostrilFlare".into(), point_indices: idx, offsets: off });
+            shapes.push(ShapeTarget {
+                name: "nostrilFlare".into(),
+                point_indices: idx,
+                offsets: off,
+            });
         }
     }
     shapes
 }
-

@@ -25,7 +25,8 @@ pub fn metres_per_unit(units: &str) -> f64 {
 
 /// A lab position (C3D files are Z up, like Vicon's lab frame) in stage units and axes.
 pub fn to_stage(p: [f32; 3], metres_per_unit: f64, stage_meters_per_unit: f64, up: UpAxis) -> Vec3 {
-    let v = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) * (metres_per_unit / stage_meters_per_unit);
+    let v = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+        * (metres_per_unit / stage_meters_per_unit);
     match up {
         UpAxis::Z => v.as_vec3(),
         // Z up -> Y up: a -90 degree turn about X.
@@ -37,18 +38,74 @@ pub fn prim_path(parent: &str) -> String {
     format!("{parent}/FatigueMocapMarkers")
 }
 
-pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, parent: &str, c3d: &C3d, up: UpAxis) -> Result<(), PxrError> {
+pub fn write(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    basics: &ShotBasics,
+    parent: &str,
+    c3d: &C3d,
+    up: UpAxis,
+) -> Result<(), PxrError> {
     let layer = basics.create_layer(pxr, path, "markers")?;
     let prim = prim_path(parent);
     layer.over(pxr, parent)?;
     layer.prim(pxr, &prim, Specifier::Def, Some("Points"))?;
-    let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-    layer.attribute_with_default(pxr, &prim, "purpose", "token", &uniform, Value::Token("guide"))?;
-    layer.attribute_with_default(pxr, &prim, "primvars:fatigue:markerLabels", "string[]", &AttrOptions { interpolation: Some("vertex"), ..Default::default() }, Value::StringArray(&c3d.point_labels))?;
-    layer.attribute_with_default(pxr, &prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("constant"), ..Default::default() }, Value::Vec3fArray(&[Vec3::new(1.0, 0.55, 0.1)]))?;
+    let uniform = AttrOptions {
+        variability: Some(Variability::Uniform),
+        ..Default::default()
+    };
+    layer.attribute_with_default(
+        pxr,
+        &prim,
+        "purpose",
+        "token",
+        &uniform,
+        Value::Token("guide"),
+    )?;
+    layer.attribute_with_default(
+        pxr,
+        &prim,
+        "primvars:fatigue:markerLabels",
+        "string[]",
+        &AttrOptions {
+            interpolation: Some("vertex"),
+            ..Default::default()
+        },
+        Value::StringArray(&c3d.point_labels),
+    )?;
+    layer.attribute_with_default(
+        pxr,
+        &prim,
+        "primvars:displayColor",
+        "color3f[]",
+        &AttrOptions {
+            interpolation: Some("constant"),
+            ..Default::default()
+        },
+        Value::Vec3fArray(&[Vec3::new(1.0, 0.55, 0.1)]),
+    )?;
     layer.attribute(pxr, &prim, "points", "point3f[]", &AttrOptions::default())?;
-    layer.attribute(pxr, &prim, "widths", "float[]", &AttrOptions { interpolation: Some("vertex"), ..Default::default() })?;
-    layer.attribute(pxr, &prim, "primvars:fatigue:markerValid", "int[]", &AttrOptions { interpolation: Some("vertex"), doc: Some("1 where the marker was seen this frame, 0 in a gap (position held)."), ..Default::default() })?;
+    layer.attribute(
+        pxr,
+        &prim,
+        "widths",
+        "float[]",
+        &AttrOptions {
+            interpolation: Some("vertex"),
+            ..Default::default()
+        },
+    )?;
+    layer.attribute(
+        pxr,
+        &prim,
+        "primvars:fatigue:markerValid",
+        "int[]",
+        &AttrOptions {
+            interpolation: Some("vertex"),
+            doc: Some("1 where the marker was seen this frame, 0 in a gap (position held)."),
+            ..Default::default()
+        },
+    )?;
     let points_attr = layer.attribute_path(pxr, &prim, "points")?;
     let widths_attr = layer.attribute_path(pxr, &prim, "widths")?;
     let valid_attr = layer.attribute_path(pxr, &prim, "primvars:fatigue:markerValid")?;

@@ -16,7 +16,16 @@ use fatigue_rig::Character;
 use std::path::Path;
 
 /// File names of the per-effect layers, strongest first, as fatigue.usda sublayers them.
-pub const LAYER_ORDER: [&str; 8] = ["state.usda", "face.usda", "skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc", "motion.usdc", "markers.usdc"];
+pub const LAYER_ORDER: [&str; 8] = [
+    "state.usda",
+    "face.usda",
+    "skin.usdc",
+    "chest.usdc",
+    "anatomy.usdc",
+    "droplets.usdc",
+    "motion.usdc",
+    "markers.usdc",
+];
 
 /// What every layer of a shot shares: units and timing of the base, and the frame range.
 #[derive(Debug, Clone)]
@@ -31,8 +40,20 @@ pub struct ShotBasics {
 
 impl ShotBasics {
     pub fn new(character: &Character, fps: f64, frame_count: usize) -> Self {
-        let default_prim = character.root.trim_start_matches('/').split('/').next().filter(|s| !s.is_empty()).map(str::to_string);
-        ShotBasics { up_axis: character.up_axis.as_token().to_string(), meters_per_unit: character.meters_per_unit, fps, frame_count, default_prim }
+        let default_prim = character
+            .root
+            .trim_start_matches('/')
+            .split('/')
+            .next()
+            .filter(|s| !s.is_empty())
+            .map(str::to_string);
+        ShotBasics {
+            up_axis: character.up_axis.as_token().to_string(),
+            meters_per_unit: character.meters_per_unit,
+            fps,
+            frame_count,
+            default_prim,
+        }
     }
 
     pub fn end_time_code(&self) -> f64 {
@@ -62,7 +83,12 @@ impl ShotBasics {
         }
     }
 
-    pub fn create_layer<'py>(&self, pxr: &Pxr<'py>, path: &Path, layer: &str) -> Result<Layer<'py>, PxrError> {
+    pub fn create_layer<'py>(
+        &self,
+        pxr: &Pxr<'py>,
+        path: &Path,
+        layer: &str,
+    ) -> Result<Layer<'py>, PxrError> {
         let l = Layer::create(pxr, path)?;
         l.set_metadata(pxr, &self.metadata(layer, None))?;
         Ok(l)

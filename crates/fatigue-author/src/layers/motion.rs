@@ -29,30 +29,79 @@ pub fn rest_pose(skeleton: &fatigue_rig::Skeleton) -> SkelAnimation {
         rotations.push(r.as_quat().normalize());
         scales.push(s.as_vec3());
     }
-    SkelAnimation { joints: skeleton.joints.clone(), fps: 24.0, start_frame: 0.0, translations: vec![translations], rotations: vec![rotations], scales: vec![scales] }
+    SkelAnimation {
+        joints: skeleton.joints.clone(),
+        fps: 24.0,
+        start_frame: 0.0,
+        translations: vec![translations],
+        rotations: vec![rotations],
+        scales: vec![scales],
+    }
 }
 
-pub fn write(pxr: &Pxr<'_>, path: &Path, basics: &ShotBasics, skel_root: &str, animation: &SkelAnimation, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn write(
+    pxr: &Pxr<'_>,
+    path: &Path,
+    basics: &ShotBasics,
+    skel_root: &str,
+    animation: &SkelAnimation,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     let layer = basics.create_layer(pxr, path, "motion")?;
     author(pxr, &layer, skel_root, animation, progress)?;
     layer.save()?;
     Ok(())
 }
 
-pub fn author(pxr: &Pxr<'_>, layer: &Layer<'_>, skel_root: &str, animation: &SkelAnimation, progress: &ProgressBar) -> Result<(), PxrError> {
+pub fn author(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    skel_root: &str,
+    animation: &SkelAnimation,
+    progress: &ProgressBar,
+) -> Result<(), PxrError> {
     let anim = animation_path(skel_root);
     layer.prim(pxr, &anim, Specifier::Def, Some("SkelAnimation"))?;
-    let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-    layer.attribute_with_default(pxr, &anim, "joints", "token[]", &uniform, Value::TokenArray(&animation.joints))?;
-    for (name, type_name) in [("translations", "float3[]"), ("rotations", "quatf[]"), ("scales", "half3[]")] {
+    let uniform = AttrOptions {
+        variability: Some(Variability::Uniform),
+        ..Default::default()
+    };
+    layer.attribute_with_default(
+        pxr,
+        &anim,
+        "joints",
+        "token[]",
+        &uniform,
+        Value::TokenArray(&animation.joints),
+    )?;
+    for (name, type_name) in [
+        ("translations", "float3[]"),
+        ("rotations", "quatf[]"),
+        ("scales", "half3[]"),
+    ] {
         layer.attribute(pxr, &anim, name, type_name, &AttrOptions::default())?;
     }
     let frames = animation.frame_count();
     if frames == 1 {
         // Static pose: defaults, no samples.
-        layer.set_default(pxr, &anim, "translations", Value::Vec3fArray(&animation.translations[0]))?;
-        layer.set_default(pxr, &anim, "rotations", Value::QuatfArray(&animation.rotations[0]))?;
-        layer.set_default(pxr, &anim, "scales", Value::Half3Array(&animation.scales[0]))?;
+        layer.set_default(
+            pxr,
+            &anim,
+            "translations",
+            Value::Vec3fArray(&animation.translations[0]),
+        )?;
+        layer.set_default(
+            pxr,
+            &anim,
+            "rotations",
+            Value::QuatfArray(&animation.rotations[0]),
+        )?;
+        layer.set_default(
+            pxr,
+            &anim,
+            "scales",
+            Value::Half3Array(&animation.scales[0]),
+        )?;
     } else {
         let t = layer.attribute_path(pxr, &anim, "translations")?;
         let r = layer.attribute_path(pxr, &anim, "rotations")?;
@@ -60,7 +109,10 @@ pub fn author(pxr: &Pxr<'_>, layer: &Layer<'_>, skel_root: &str, animation: &Ske
         for f in 0..frames {
             let time = animation.start_frame + f as f64;
             layer.set_time_sample(pxr, &t, time, Value::Vec3fArray(&animation.translations[f]))?;
-            let rotations: Vec<Quat> = animation.rotations[f].iter().map(|q| q.normalize()).collect();
+            let rotations: Vec<Quat> = animation.rotations[f]
+                .iter()
+                .map(|q| q.normalize())
+                .collect();
             layer.set_time_sample(pxr, &r, time, Value::QuatfArray(&rotations))?;
             let scales: &[Vec3] = &animation.scales[f];
             layer.set_time_sample(pxr, &s, time, Value::Half3Array(scales))?;
@@ -79,12 +131,35 @@ pub fn bind(pxr: &Pxr<'_>, layer: &Layer<'_>, skel_root: &str, anim: &str) -> Re
 }
 
 /// Blend-shape channels on the animation prim (one array of names, one of weights per frame).
-pub fn author_weights(pxr: &Pxr<'_>, layer: &Layer<'_>, skel_root: &str, names: &[String], weights_at: &dyn Fn(usize, &mut [f32]), frames: &[usize]) -> Result<(), PxrError> {
+pub fn author_weights(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    skel_root: &str,
+    names: &[String],
+    weights_at: &dyn Fn(usize, &mut [f32]),
+    frames: &[usize],
+) -> Result<(), PxrError> {
     let anim = animation_path(skel_root);
     layer.prim(pxr, &anim, Specifier::Def, Some("SkelAnimation"))?;
-    let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-    layer.attribute_with_default(pxr, &anim, "blendShapes", "token[]", &uniform, Value::TokenArray(names))?;
-    layer.attribute(pxr, &anim, "blendShapeWeights", "float[]", &AttrOptions::default())?;
+    let uniform = AttrOptions {
+        variability: Some(Variability::Uniform),
+        ..Default::default()
+    };
+    layer.attribute_with_default(
+        pxr,
+        &anim,
+        "blendShapes",
+        "token[]",
+        &uniform,
+        Value::TokenArray(names),
+    )?;
+    layer.attribute(
+        pxr,
+        &anim,
+        "blendShapeWeights",
+        "float[]",
+        &AttrOptions::default(),
+    )?;
     let attr = layer.attribute_path(pxr, &anim, "blendShapeWeights")?;
     let mut w = vec![0.0f32; names.len()];
     for &f in frames {

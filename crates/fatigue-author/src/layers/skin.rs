@@ -12,7 +12,9 @@ use super::ShotBasics;
 use crate::clips::{bracketing, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
 use fatigue_physiology::FrameParams;
-use fatigue_pxr::{AttrOptions, Layer, PreviewSurface, Pxr, PxrError, Specifier, Value, Variability};
+use fatigue_pxr::{
+    AttrOptions, Layer, PreviewSurface, Pxr, PxrError, Specifier, Value, Variability,
+};
 use glam::Vec3;
 
 /// Resting skin tone for displayColor when the base gives none (linear RGB).
@@ -40,7 +42,16 @@ pub struct SkinMesh<'a> {
 }
 
 #[allow(clippy::too_many_arguments)]
-pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &ShotBasics, meshes: &[SkinMesh<'_>], params: &FrameParams, skin_step: usize, plan: &ClipPlan) -> Result<(), PxrError> {
+pub fn write(
+    pxr: &Pxr<'_>,
+    staged: &mut StagedOutput,
+    file: &str,
+    basics: &ShotBasics,
+    meshes: &[SkinMesh<'_>],
+    params: &FrameParams,
+    skin_step: usize,
+    plan: &ClipPlan,
+) -> Result<(), PxrError> {
     let sparse = super::sparse_frames(basics.frame_count, skin_step);
     let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
         let mut materials_done: Vec<String> = Vec::new();
@@ -55,19 +66,38 @@ pub fn write(pxr: &Pxr<'_>, staged: &mut StagedOutput, file: &str, basics: &Shot
         }
         Ok(())
     };
-    let mut write_samples = |layer: &Layer<'_>, frames: std::ops::Range<usize>| -> Result<(), PxrError> {
-        let frames = if frames.start == 0 && frames.end == basics.frame_count { sparse.clone() } else { bracketing(&sparse, &frames) };
-        for mesh in meshes {
-            author_samples(pxr, layer, mesh, params, &frames)?;
-        }
-        Ok(())
-    };
+    let mut write_samples =
+        |layer: &Layer<'_>, frames: std::ops::Range<usize>| -> Result<(), PxrError> {
+            let frames = if frames.start == 0 && frames.end == basics.frame_count {
+                sparse.clone()
+            } else {
+                bracketing(&sparse, &frames)
+            };
+            for mesh in meshes {
+                author_samples(pxr, layer, mesh, params, &frames)?;
+            }
+            Ok(())
+        };
     let prims: Vec<String> = meshes.iter().map(|m| m.path.to_string()).collect();
-    write_heavy_layer(pxr, staged, basics, "skin", file, plan, &prims, &mut write_static, &mut write_samples)
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "skin",
+        file,
+        plan,
+        &prims,
+        &mut write_static,
+        &mut write_samples,
+    )
 }
 
 fn vertex(doc: &str) -> AttrOptions<'_> {
-    AttrOptions { interpolation: Some("vertex"), doc: Some(doc), ..Default::default() }
+    AttrOptions {
+        interpolation: Some("vertex"),
+        doc: Some(doc),
+        ..Default::default()
+    }
 }
 
 /// Masks and the texture path: what never changes.
@@ -76,7 +106,18 @@ fn author_static(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>) -> Resul
     layer.over(pxr, prim)?;
     for (name, values) in &mesh.masks {
         let attr = format!("primvars:fatigue:mask:{name}");
-        layer.attribute_with_default(pxr, prim, &attr, "float[]", &AttrOptions { interpolation: Some("vertex"), variability: Some(Variability::Varying), ..Default::default() }, Value::FloatArray(values))?;
+        layer.attribute_with_default(
+            pxr,
+            prim,
+            &attr,
+            "float[]",
+            &AttrOptions {
+                interpolation: Some("vertex"),
+                variability: Some(Variability::Varying),
+                ..Default::default()
+            },
+            Value::FloatArray(values),
+        )?;
     }
     if let Some(tex) = &mesh.flush_texture {
         layer.attribute_with_default(pxr, prim, "fatigue:flushMaskTexture", "asset", &AttrOptions { custom: true, variability: Some(Variability::Uniform), doc: Some("UV-space flush mask (the appearance-rig texture of Kider et al. 2011): 1 where the skin flushes."), ..Default::default() }, Value::Asset(tex))?;
@@ -85,27 +126,76 @@ fn author_static(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>) -> Resul
 }
 
 /// The animated primvars, declared and sampled at `frames` (declared only when empty).
-fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params: &FrameParams, frames: &[usize]) -> Result<(), PxrError> {
+fn author_samples(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    mesh: &SkinMesh<'_>,
+    params: &FrameParams,
+    frames: &[usize],
+) -> Result<(), PxrError> {
     let prim = mesh.path;
     layer.over(pxr, prim)?;
-    let flush_doc = "Skin flushing 0..1 per vertex: the character's flush times the flush-region mask.";
-    let sweat_doc = "Skin wetness 0..1 per vertex: the character's sweat times the sweat-region mask.";
-    layer.attribute(pxr, prim, "primvars:fatigue:flush", "float[]", &vertex(flush_doc))?;
-    layer.attribute(pxr, prim, "primvars:fatigue:sweat", "float[]", &vertex(sweat_doc))?;
-    layer.attribute(pxr, prim, "primvars:displayColor", "color3f[]", &AttrOptions { interpolation: Some("vertex"), ..Default::default() })?;
+    let flush_doc =
+        "Skin flushing 0..1 per vertex: the character's flush times the flush-region mask.";
+    let sweat_doc =
+        "Skin wetness 0..1 per vertex: the character's sweat times the sweat-region mask.";
+    layer.attribute(
+        pxr,
+        prim,
+        "primvars:fatigue:flush",
+        "float[]",
+        &vertex(flush_doc),
+    )?;
+    layer.attribute(
+        pxr,
+        prim,
+        "primvars:fatigue:sweat",
+        "float[]",
+        &vertex(sweat_doc),
+    )?;
+    layer.attribute(
+        pxr,
+        prim,
+        "primvars:displayColor",
+        "color3f[]",
+        &AttrOptions {
+            interpolation: Some("vertex"),
+            ..Default::default()
+        },
+    )?;
     let with_material = mesh.surface.is_some();
     if with_material {
-        layer.attribute(pxr, prim, "primvars:fatigue:roughness", "float[]", &vertex("Specular roughness after sweat, read by the material's primvar reader."))?;
-        layer.attribute(pxr, prim, "primvars:fatigue:clearcoat", "float[]", &vertex("Clearcoat after sweat, read by the material's primvar reader."))?;
+        layer.attribute(
+            pxr,
+            prim,
+            "primvars:fatigue:roughness",
+            "float[]",
+            &vertex("Specular roughness after sweat, read by the material's primvar reader."),
+        )?;
+        layer.attribute(
+            pxr,
+            prim,
+            "primvars:fatigue:clearcoat",
+            "float[]",
+            &vertex("Clearcoat after sweat, read by the material's primvar reader."),
+        )?;
     }
     let flush_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:flush")?;
     let sweat_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:sweat")?;
     let color_attr = layer.attribute_path(pxr, prim, "primvars:displayColor")?;
     let n = mesh.point_count;
     let (mut flush, mut sweat, mut color) = (vec![0.0f32; n], vec![0.0f32; n], vec![Vec3::ZERO; n]);
-    let base_diffuse = mesh.surface.as_ref().and_then(|s| s.diffuse_color).map(Vec3::from).unwrap_or(SKIN_TONE);
+    let base_diffuse = mesh
+        .surface
+        .as_ref()
+        .and_then(|s| s.diffuse_color)
+        .map(Vec3::from)
+        .unwrap_or(SKIN_TONE);
     for &f in frames {
-        let (flush_now, sweat_now) = (params.flush[f].clamp(0.0, 1.0), params.sweat[f].clamp(0.0, 1.0));
+        let (flush_now, sweat_now) = (
+            params.flush[f].clamp(0.0, 1.0),
+            params.sweat[f].clamp(0.0, 1.0),
+        );
         for v in 0..n {
             flush[v] = flush_now * mesh.flush_mask[v];
             sweat[v] = sweat_now * mesh.sweat_mask[v];
@@ -119,8 +209,14 @@ fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params:
         if let Some(surface) = &mesh.surface {
             let base_r = surface.roughness.unwrap_or(0.5);
             let base_cc = surface.clearcoat.unwrap_or(0.0);
-            let roughness: Vec<f32> = sweat.iter().map(|s| base_r + (WET_ROUGHNESS.min(base_r) - base_r) * s).collect();
-            let clearcoat: Vec<f32> = sweat.iter().map(|s| base_cc + (WET_CLEARCOAT.max(base_cc) - base_cc) * s).collect();
+            let roughness: Vec<f32> = sweat
+                .iter()
+                .map(|s| base_r + (WET_ROUGHNESS.min(base_r) - base_r) * s)
+                .collect();
+            let clearcoat: Vec<f32> = sweat
+                .iter()
+                .map(|s| base_cc + (WET_CLEARCOAT.max(base_cc) - base_cc) * s)
+                .collect();
             let rough_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:roughness")?;
             let cc_attr = layer.attribute_path(pxr, prim, "primvars:fatigue:clearcoat")?;
             layer.set_time_sample(pxr, &rough_attr, t, Value::FloatArray(&roughness))?;
@@ -133,14 +229,33 @@ fn author_samples(pxr: &Pxr<'_>, layer: &Layer<'_>, mesh: &SkinMesh<'_>, params:
 /// Primvar readers in the material, connected to the surface's inputs. Inputs the base
 /// already connects (textured) are left alone; every reader has the base value as
 /// fallback, so renderers without the primvar see the base look.
-fn author_material(pxr: &Pxr<'_>, layer: &Layer<'_>, surface: &PreviewSurface) -> Result<(), PxrError> {
+fn author_material(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    surface: &PreviewSurface,
+) -> Result<(), PxrError> {
     let material = &surface.material;
     layer.over(pxr, &surface.shader)?;
     let inputs: [(&str, &str, &str, &str); 3] = [
-        ("roughness", "fatigue:roughness", "float", "UsdPrimvarReader_float"),
-        ("clearcoat", "fatigue:clearcoat", "float", "UsdPrimvarReader_float"),
+        (
+            "roughness",
+            "fatigue:roughness",
+            "float",
+            "UsdPrimvarReader_float",
+        ),
+        (
+            "clearcoat",
+            "fatigue:clearcoat",
+            "float",
+            "UsdPrimvarReader_float",
+        ),
         // The flushed diffuse colour is displayColor itself: written once, read twice.
-        ("diffuseColor", "displayColor", "color3f", "UsdPrimvarReader_float3"),
+        (
+            "diffuseColor",
+            "displayColor",
+            "color3f",
+            "UsdPrimvarReader_float3",
+        ),
     ];
     for (input, primvar, value_type, reader_id) in inputs {
         if surface.connected.iter().any(|c| c == input) {
@@ -148,9 +263,26 @@ fn author_material(pxr: &Pxr<'_>, layer: &Layer<'_>, surface: &PreviewSurface) -
         }
         let reader = format!("{material}/FatigueReader_{input}");
         layer.prim(pxr, &reader, Specifier::Def, Some("Shader"))?;
-        let uniform = AttrOptions { variability: Some(Variability::Uniform), ..Default::default() };
-        layer.attribute_with_default(pxr, &reader, "info:id", "token", &uniform, Value::Token(reader_id))?;
-        layer.attribute_with_default(pxr, &reader, "inputs:varname", "string", &AttrOptions::default(), Value::String(primvar))?;
+        let uniform = AttrOptions {
+            variability: Some(Variability::Uniform),
+            ..Default::default()
+        };
+        layer.attribute_with_default(
+            pxr,
+            &reader,
+            "info:id",
+            "token",
+            &uniform,
+            Value::Token(reader_id),
+        )?;
+        layer.attribute_with_default(
+            pxr,
+            &reader,
+            "inputs:varname",
+            "string",
+            &AttrOptions::default(),
+            Value::String(primvar),
+        )?;
         let (reader_type, fallback) = if value_type == "float" {
             let v = match input {
                 "roughness" => surface.roughness.unwrap_or(0.5),
@@ -158,13 +290,40 @@ fn author_material(pxr: &Pxr<'_>, layer: &Layer<'_>, surface: &PreviewSurface) -
             };
             ("float", Value::Float(v))
         } else {
-            ("float3", Value::Vec3f(surface.diffuse_color.map(Vec3::from).unwrap_or(SKIN_TONE)))
+            (
+                "float3",
+                Value::Vec3f(surface.diffuse_color.map(Vec3::from).unwrap_or(SKIN_TONE)),
+            )
         };
-        layer.attribute_with_default(pxr, &reader, "inputs:fallback", reader_type, &AttrOptions::default(), fallback)?;
-        layer.attribute(pxr, &reader, "outputs:result", reader_type, &AttrOptions::default())?;
+        layer.attribute_with_default(
+            pxr,
+            &reader,
+            "inputs:fallback",
+            reader_type,
+            &AttrOptions::default(),
+            fallback,
+        )?;
+        layer.attribute(
+            pxr,
+            &reader,
+            "outputs:result",
+            reader_type,
+            &AttrOptions::default(),
+        )?;
         // The surface input keeps the base's default; the connection wins where honoured.
-        layer.attribute(pxr, &surface.shader, &format!("inputs:{input}"), value_type, &AttrOptions::default())?;
-        layer.connect(pxr, &surface.shader, &format!("inputs:{input}"), &format!("{reader}.outputs:result"))?;
+        layer.attribute(
+            pxr,
+            &surface.shader,
+            &format!("inputs:{input}"),
+            value_type,
+            &AttrOptions::default(),
+        )?;
+        layer.connect(
+            pxr,
+            &surface.shader,
+            &format!("inputs:{input}"),
+            &format!("{reader}.outputs:result"),
+        )?;
     }
     Ok(())
 }

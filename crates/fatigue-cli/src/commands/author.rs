@@ -1,6 +1,8 @@
 use crate::{Failure, Verbosity, EXIT_OK};
 use clap::{Args, ValueEnum};
-use fatigue_author::pipeline::{self, AuthorRequest, AuthorSummary, CaptureInput, ChestMode, MotionSource};
+use fatigue_author::pipeline::{
+    self, AuthorRequest, AuthorSummary, CaptureInput, ChestMode, MotionSource,
+};
 use fatigue_physiology::Model;
 use std::path::PathBuf;
 
@@ -21,8 +23,10 @@ pub enum ModelArg {
 /// droplets, the mocap's SkelAnimation and FatigueAPI, plus shot.usda to open. The base
 /// file is never written.
 #[derive(Args, Debug)]
-#[command(after_help = "Example:\n  fatigue-usd author --capture capture.csv --base character.usda --out shot \\\n      --mocap take.bvh --subject subject.toml --fps 30\n  usdview shot/shot.usda\n\n\
-Farm (chunks in parallel, then assemble):\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 0:500\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 500:1000\n  fatigue-usd author ... --out shot --chunk-frames 500 --assemble")]
+#[command(
+    after_help = "Example:\n  fatigue-usd author --capture capture.csv --base character.usda --out shot \\\n      --mocap take.bvh --subject subject.toml --fps 30\n  usdview shot/shot.usda\n\n\
+Farm (chunks in parallel, then assemble):\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 0:500\n  fatigue-usd author ... --out shot --chunk-frames 500 --frames 500:1000\n  fatigue-usd author ... --out shot --chunk-frames 500 --assemble"
+)]
 pub struct AuthorArgs {
     /// Capture file or folder (project CSV, CSV/TSV, E4 folder, WFDB .hea, EDF/BDF).
     #[arg(long)]
@@ -92,9 +96,17 @@ pub struct AuthorArgs {
 }
 
 fn parse_frames(text: &str) -> Result<std::ops::Range<usize>, String> {
-    let (a, b) = text.split_once(':').ok_or_else(|| format!("'{text}' is not A:B (frames)"))?;
-    let a: usize = a.trim().parse().map_err(|_| format!("'{a}' is not a frame number"))?;
-    let b: usize = b.trim().parse().map_err(|_| format!("'{b}' is not a frame number"))?;
+    let (a, b) = text
+        .split_once(':')
+        .ok_or_else(|| format!("'{text}' is not A:B (frames)"))?;
+    let a: usize = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{a}' is not a frame number"))?;
+    let b: usize = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{b}' is not a frame number"))?;
     if b <= a {
         return Err(format!("'{text}': B must be after A"));
     }
@@ -102,13 +114,21 @@ fn parse_frames(text: &str) -> Result<std::ops::Range<usize>, String> {
 }
 
 pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest, Failure> {
-    let mut r = AuthorRequest::new(CaptureInput::File(args.capture.clone()), args.base.clone(), args.out.clone());
+    let mut r = AuthorRequest::new(
+        CaptureInput::File(args.capture.clone()),
+        args.base.clone(),
+        args.out.clone(),
+    );
     if let Some(s) = &args.subject {
         r.profile = fatigue_physiology::Profile::from_toml_file(s)?;
         r.profile_source = Some(s.clone());
     }
     r.motion = match &args.mocap {
-        Some(p) => MotionSource::Bvh { path: p.clone(), joint_map: args.joint_map.clone(), scale: args.mocap_scale },
+        Some(p) => MotionSource::Bvh {
+            path: p.clone(),
+            joint_map: args.joint_map.clone(),
+            scale: args.mocap_scale,
+        },
         None => MotionSource::Rest,
     };
     if let Some(fps) = args.fps {
@@ -143,13 +163,23 @@ pub fn request(args: &AuthorArgs, verbosity: Verbosity) -> Result<AuthorRequest,
 
 pub fn print_summary(summary: &AuthorSummary, json: bool, verbosity: Verbosity) {
     if json {
-        println!("{}", serde_json::to_string_pretty(summary).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(summary).unwrap_or_default()
+        );
         return;
     }
     if verbosity.quiet {
         return;
     }
-    println!("{}: {} frames at {} fps ({:.1} s) in {:.1} s", summary.out.display(), summary.frames, summary.fps, summary.duration_s, summary.seconds);
+    println!(
+        "{}: {} frames at {} fps ({:.1} s) in {:.1} s",
+        summary.out.display(),
+        summary.frames,
+        summary.fps,
+        summary.duration_s,
+        summary.seconds
+    );
     for (name, bytes) in &summary.layers {
         println!("  {name:<16} {:>10.1} kB", *bytes as f64 / 1024.0);
     }
@@ -159,14 +189,24 @@ pub fn print_summary(summary: &AuthorSummary, json: bool, verbosity: Verbosity) 
     if !summary.estimated.is_empty() {
         println!("  estimated: {}", summary.estimated.join(", "));
     }
-    let shown = if verbosity.verbose > 0 { summary.warnings.len() } else { summary.warnings.len().min(5) };
+    let shown = if verbosity.verbose > 0 {
+        summary.warnings.len()
+    } else {
+        summary.warnings.len().min(5)
+    };
     for w in &summary.warnings[..shown] {
         println!("  warning: {w}");
     }
     if shown < summary.warnings.len() {
-        println!("  ... {} more warning(s) (-v shows all)", summary.warnings.len() - shown);
+        println!(
+            "  ... {} more warning(s) (-v shows all)",
+            summary.warnings.len() - shown
+        );
     }
-    println!("  open: {}", summary.out.join(fatigue_author::shot::SHOT_LAYER).display());
+    println!(
+        "  open: {}",
+        summary.out.join(fatigue_author::shot::SHOT_LAYER).display()
+    );
 }
 
 pub fn run(args: AuthorArgs, verbosity: Verbosity) -> Result<i32, Failure> {
@@ -180,12 +220,36 @@ pub fn run(args: AuthorArgs, verbosity: Verbosity) -> Result<i32, Failure> {
 }
 
 /// `--report`: the same capture, features and frames the layers came from, plotted.
-fn write_report(args: &AuthorArgs, request: &AuthorRequest, summary: &AuthorSummary) -> Result<(), Failure> {
+fn write_report(
+    args: &AuthorArgs,
+    request: &AuthorRequest,
+    summary: &AuthorSummary,
+) -> Result<(), Failure> {
     let (capture, features) = pipeline::load_features(&request.capture, &request.read_options)?;
-    let options = fatigue_physiology::ParamOptions { fps: summary.fps, start_s: summary.capture_start_s, frame_count: summary.frames, model: request.model };
+    let options = fatigue_physiology::ParamOptions {
+        fps: summary.fps,
+        start_s: summary.capture_start_s,
+        frame_count: summary.frames,
+        model: request.model,
+    };
     let params = fatigue_physiology::compute(&features, &request.profile, &options)?;
-    let mocap = args.mocap.as_ref().map(fatigue_motion::bvh::read_bvh).transpose()?;
-    let report = fatigue_report::ReportOptions { authored_layers: summary.layers.clone(), mocap_offset_s: Some(summary.capture_start_s), ..Default::default() };
-    fatigue_report::write_report(&capture, &features, &params, mocap.as_ref(), &args.out.join("report"), &report)?;
+    let mocap = args
+        .mocap
+        .as_ref()
+        .map(fatigue_motion::bvh::read_bvh)
+        .transpose()?;
+    let report = fatigue_report::ReportOptions {
+        authored_layers: summary.layers.clone(),
+        mocap_offset_s: Some(summary.capture_start_s),
+        ..Default::default()
+    };
+    fatigue_report::write_report(
+        &capture,
+        &features,
+        &params,
+        mocap.as_ref(),
+        &args.out.join("report"),
+        &report,
+    )?;
     Ok(())
 }

@@ -13,7 +13,9 @@ pub enum SexArg {
 /// normalized skin weights, UVs, normals, jawOpen and nostrilFlare blend shapes, region
 /// GeomSubsets and a UsdPreviewSurface skin, scaled to height, mass and sex.
 #[derive(Args, Debug)]
-#[command(after_help = "Examples:\n  fatigue-usd character --out scenes/character.usda\n  fatigue-usd character --out big.usdc --vertices 50000 --height 1.65 --mass 60 --sex female")]
+#[command(
+    after_help = "Examples:\n  fatigue-usd character --out scenes/character.usda\n  fatigue-usd character --out big.usdc --vertices 50000 --height 1.65 --mass 60 --sex female"
+)]
 pub struct CharacterArgs {
     #[arg(long)]
     pub out: PathBuf,
@@ -32,22 +34,51 @@ pub struct CharacterArgs {
 
 pub fn options(args: &CharacterArgs) -> Result<CharacterOptions, Failure> {
     if !(0.5..=2.6).contains(&args.height) {
-        return Err(Failure::input(format!("--height {} is out of range 0.5..2.6 m", args.height)));
+        return Err(Failure::input(format!(
+            "--height {} is out of range 0.5..2.6 m",
+            args.height
+        )));
     }
     if !(20.0..=300.0).contains(&args.mass) {
-        return Err(Failure::input(format!("--mass {} is out of range 20..300 kg", args.mass)));
+        return Err(Failure::input(format!(
+            "--mass {} is out of range 20..300 kg",
+            args.mass
+        )));
     }
     if !(500..=2_000_000).contains(&args.vertices) {
-        return Err(Failure::input(format!("--vertices {} is out of range 500..2000000", args.vertices)));
+        return Err(Failure::input(format!(
+            "--vertices {} is out of range 500..2000000",
+            args.vertices
+        )));
     }
-    Ok(CharacterOptions { height_m: args.height, mass_kg: args.mass, sex: match args.sex { SexArg::Male => Sex::Male, SexArg::Female => Sex::Female }, vertices: args.vertices })
+    Ok(CharacterOptions {
+        height_m: args.height,
+        mass_kg: args.mass,
+        sex: match args.sex {
+            SexArg::Male => Sex::Male,
+            SexArg::Female => Sex::Female,
+        },
+        vertices: args.vertices,
+    })
 }
 
 pub fn run(args: CharacterArgs, verbosity: Verbosity) -> Result<i32, Failure> {
     let options = options(&args)?;
     let character = fatigue_rig::procedural::build(&options);
-    let doc = format!("fatigue-usd procedural character: {:?}, {} m, {} kg, {} vertices", options.sex, options.height_m, options.mass_kg, character.meshes.iter().map(|m| m.points.len()).sum::<usize>());
-    fatigue_pxr::with_pxr(|pxr| fatigue_author::character::write_character(pxr, &args.out, &character, &doc))?;
+    let doc = format!(
+        "fatigue-usd procedural character: {:?}, {} m, {} kg, {} vertices",
+        options.sex,
+        options.height_m,
+        options.mass_kg,
+        character
+            .meshes
+            .iter()
+            .map(|m| m.points.len())
+            .sum::<usize>()
+    );
+    fatigue_pxr::with_pxr(|pxr| {
+        fatigue_author::character::write_character(pxr, &args.out, &character, &doc)
+    })?;
     if !verbosity.quiet {
         println!("{}: {doc}", args.out.display());
     }

@@ -37,17 +37,28 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs, verbosity: Verbosity) -> Result<i32, Failure> {
     let exercise: Exercise = args.exercise.parse()?;
-    let synth = SynthOptions { exercise, idle_s: args.idle, duration_s: args.duration, cooldown_s: args.cooldown, noise: 0.2, seed: args.seed, ..SynthOptions::default() };
+    let synth = SynthOptions {
+        exercise,
+        idle_s: args.idle,
+        duration_s: args.duration,
+        cooldown_s: args.cooldown,
+        noise: 0.2,
+        seed: args.seed,
+        ..SynthOptions::default()
+    };
     synth.validate()?;
     let (capture, truth) = fatigue_physiology::synth::synthesize(&synth);
     // The base asset goes beside the shot, in its own folder, like a studio asset would.
     let base_dir = args.out.join("character");
-    std::fs::create_dir_all(&base_dir).map_err(|e| Failure::input(format!("{}: {e}", base_dir.display())))?;
+    std::fs::create_dir_all(&base_dir)
+        .map_err(|e| Failure::input(format!("{}: {e}", base_dir.display())))?;
     let base = base_dir.join("character.usda");
     if std::fs::read_to_string(&base).ok().as_deref() != Some(DEFAULT_CHARACTER) {
         let temp = base_dir.join(".character.usda.partial");
-        std::fs::write(&temp, DEFAULT_CHARACTER).map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
-        std::fs::rename(&temp, &base).map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
+        std::fs::write(&temp, DEFAULT_CHARACTER)
+            .map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
+        std::fs::rename(&temp, &base)
+            .map_err(|e| Failure::input(format!("{}: {e}", base.display())))?;
     }
     let motion = MotionOptions {
         exercise: match exercise {
@@ -61,7 +72,14 @@ pub fn run(args: DemoArgs, verbosity: Verbosity) -> Result<i32, Failure> {
         cooldown_s: synth.cooldown_s,
         ..MotionOptions::default()
     };
-    let mut request = AuthorRequest::new(CaptureInput::InMemory { capture: Box::new(capture), label: format!("synthetic capture (seed {})", args.seed) }, base, args.out.clone());
+    let mut request = AuthorRequest::new(
+        CaptureInput::InMemory {
+            capture: Box::new(capture),
+            label: format!("synthetic capture (seed {})", args.seed),
+        },
+        base,
+        args.out.clone(),
+    );
     request.motion = MotionSource::Procedural(motion);
     request.fps = Some(args.fps);
     request.show_progress = verbosity.progress() && !args.json;

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 /// Semantic diff of two layers: prims, specifiers, metadata, attributes, time samples.
 #[derive(Args, Debug)]
-#[command(after_help = "Example:\n  fatigue-usd diff tests/golden/state.usda out/state.usda --tolerance 1e-5\n\
-                        Exit 0 when equal, 1 when different, 2 on error.")]
+#[command(
+    after_help = "Example:\n  fatigue-usd diff tests/golden/state.usda out/state.usda --tolerance 1e-5\n\
+                        Exit 0 when equal, 1 when different, 2 on error."
+)]
 pub struct DiffArgs {
     pub a: PathBuf,
     pub b: PathBuf,
@@ -18,9 +20,17 @@ pub struct DiffArgs {
 }
 
 pub fn run(args: DiffArgs, verbosity: Verbosity) -> Result<i32, Failure> {
-    let differences = fatigue_pxr::with_pxr(|pxr| fatigue_pxr::diff_layers(pxr, &args.a, &args.b, args.tolerance))?;
+    let differences = fatigue_pxr::with_pxr(|pxr| {
+        fatigue_pxr::diff_layers(pxr, &args.a, &args.b, args.tolerance)
+    })?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "equal": differences.is_empty(), "differences": differences })).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &serde_json::json!({ "equal": differences.is_empty(), "differences": differences })
+            )
+            .unwrap_or_default()
+        );
     } else if !verbosity.quiet {
         for d in &differences {
             println!("{}: {}", d.path, d.what);
@@ -31,5 +41,9 @@ pub fn run(args: DiffArgs, verbosity: Verbosity) -> Result<i32, Failure> {
             println!("{} difference(s)", differences.len());
         }
     }
-    Ok(if differences.is_empty() { EXIT_OK } else { EXIT_CHECK_FAILED })
+    Ok(if differences.is_empty() {
+        EXIT_OK
+    } else {
+        EXIT_CHECK_FAILED
+    })
 }

@@ -7,7 +7,9 @@ use std::path::PathBuf;
 /// pulses and breaths marked, the derived per-frame curves, and (with --mocap) head height
 /// against respiration, temperature and GSR. Writes PNG and SVG figures and report.html.
 #[derive(Args, Debug)]
-#[command(after_help = "Examples:\n  fatigue-usd synth --out capture.csv\n  fatigue-usd report capture.csv --out report --mocap take.bvh --fps 30\n  fatigue-usd report e4/AEROBIC/S01 --out s01-report --exercise 180..1920\n  then open report/report.html in a browser.")]
+#[command(
+    after_help = "Examples:\n  fatigue-usd synth --out capture.csv\n  fatigue-usd report capture.csv --out report --mocap take.bvh --fps 30\n  fatigue-usd report e4/AEROBIC/S01 --out s01-report --exercise 180..1920\n  then open report/report.html in a browser."
+)]
 pub struct ReportArgs {
     /// A capture file or folder (project CSV, generic CSV/TSV, E4 folder, WFDB .hea, EDF/BDF).
     pub capture: PathBuf,
@@ -40,24 +42,52 @@ pub fn run(args: ReportArgs, verbosity: Verbosity) -> Result<i32, Failure> {
             return Err(Failure::input(format!("--fps {fps} must be in (0, 1000]")));
         }
     }
-    let read = fatigue_signals::ReadOptions { exercise_s: args.exercise, ..Default::default() };
+    let read = fatigue_signals::ReadOptions {
+        exercise_s: args.exercise,
+        ..Default::default()
+    };
     let capture = fatigue_author::pipeline::read_capture(&args.capture, &read)?;
-    let process = fatigue_signals::ProcessOptions { exercise_s: args.exercise, ..Default::default() };
+    let process = fatigue_signals::ProcessOptions {
+        exercise_s: args.exercise,
+        ..Default::default()
+    };
     let features = fatigue_signals::process(&capture, &process)?;
     let profile = match &args.subject {
         Some(path) => Profile::from_toml_file(path)?,
         None => Profile::default_for(Sex::Male),
     };
-    let mocap = args.mocap.as_ref().map(fatigue_motion::bvh::read_bvh).transpose()?;
+    let mocap = args
+        .mocap
+        .as_ref()
+        .map(fatigue_motion::bvh::read_bvh)
+        .transpose()?;
     let fps = args.fps.or(mocap.as_ref().map(|m| m.fps())).unwrap_or(24.0);
-    let params = fatigue_physiology::compute(&features, &profile, &ParamOptions::covering(&features, fps, Model::Data))?;
-    let options = fatigue_report::ReportOptions { mocap_offset_s: args.mocap_offset, mocap_scale_m: args.mocap_scale, ..Default::default() };
-    let files = fatigue_report::write_report(&capture, &features, &params, mocap.as_ref(), &args.out, &options)?;
+    let params = fatigue_physiology::compute(
+        &features,
+        &profile,
+        &ParamOptions::covering(&features, fps, Model::Data),
+    )?;
+    let options = fatigue_report::ReportOptions {
+        mocap_offset_s: args.mocap_offset,
+        mocap_scale_m: args.mocap_scale,
+        ..Default::default()
+    };
+    let files = fatigue_report::write_report(
+        &capture,
+        &features,
+        &params,
+        mocap.as_ref(),
+        &args.out,
+        &options,
+    )?;
     if !verbosity.quiet {
         for file in &files {
             println!("{}", file.display());
         }
-        println!("  open: {}", args.out.join(fatigue_report::REPORT_HTML).display());
+        println!(
+            "  open: {}",
+            args.out.join(fatigue_report::REPORT_HTML).display()
+        );
     }
     Ok(EXIT_OK)
 }

@@ -6,7 +6,9 @@ use std::path::PathBuf;
 /// Write a synthetic 2048 Hz capture (EKG, BVP, GSR, respiration, skin temperature, TTL)
 /// in the project CSV format, with its ground truth (R peaks, breaths, parameter curves).
 #[derive(Args, Debug)]
-#[command(after_help = "Example:\n  fatigue-usd synth --out capture.csv --truth truth.json --exercise squats --noise 0.3 --seed 7")]
+#[command(
+    after_help = "Example:\n  fatigue-usd synth --out capture.csv --truth truth.json --exercise squats --noise 0.3 --seed 7"
+)]
 pub struct SynthArgs {
     #[arg(long)]
     pub out: PathBuf,
@@ -44,7 +46,17 @@ pub fn synth_options(args: &SynthArgs) -> Result<SynthOptions, Failure> {
         None => SynthOptions::default().profile,
     };
     let exercise: Exercise = args.exercise.parse()?;
-    let options = SynthOptions { profile, exercise, idle_s: args.idle, duration_s: args.duration, cooldown_s: args.cooldown, intensity: args.intensity, noise: args.noise, seed: args.seed, ..SynthOptions::default() };
+    let options = SynthOptions {
+        profile,
+        exercise,
+        idle_s: args.idle,
+        duration_s: args.duration,
+        cooldown_s: args.cooldown,
+        intensity: args.intensity,
+        noise: args.noise,
+        seed: args.seed,
+        ..SynthOptions::default()
+    };
     options.validate()?;
     Ok(options)
 }
@@ -54,13 +66,25 @@ pub fn run(args: SynthArgs, verbosity: Verbosity) -> Result<i32, Failure> {
     let (capture, truth) = fatigue_physiology::synth::synthesize(&options);
     fatigue_signals::csv_format::write_capture(&capture, &args.out)?;
     if let Some(truth_path) = &args.truth {
-        let text = serde_json::to_string(&truth).map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
+        let text = serde_json::to_string(&truth)
+            .map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
         let temp = truth_path.with_extension("json.partial");
-        std::fs::write(&temp, text).map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
-        std::fs::rename(&temp, truth_path).map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
+        std::fs::write(&temp, text)
+            .map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
+        std::fs::rename(&temp, truth_path)
+            .map_err(|e| Failure::input(format!("{}: {e}", truth_path.display())))?;
     }
     if !verbosity.quiet {
-        println!("{}: {:.0} s at {} Hz, {} beats, {} breaths, exercise {:.0}..{:.0} s", args.out.display(), capture.end_s(), options.rate_hz, truth.r_peaks_s.len(), truth.breath_onsets_s.len(), truth.exercise_start_s, truth.exercise_end_s);
+        println!(
+            "{}: {:.0} s at {} Hz, {} beats, {} breaths, exercise {:.0}..{:.0} s",
+            args.out.display(),
+            capture.end_s(),
+            options.rate_hz,
+            truth.r_peaks_s.len(),
+            truth.breath_onsets_s.len(),
+            truth.exercise_start_s,
+            truth.exercise_end_s
+        );
     }
     Ok(EXIT_OK)
 }

@@ -18,14 +18,30 @@ pub struct ValidateArgs {
 }
 
 pub fn run(args: ValidateArgs, verbosity: Verbosity) -> Result<i32, Failure> {
-    let report = fatigue_pxr::with_pxr(|pxr| fatigue_pxr::validate_shot(pxr, &args.shot, args.samples))?;
+    let report =
+        fatigue_pxr::with_pxr(|pxr| fatigue_pxr::validate_shot(pxr, &args.shot, args.samples))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "passed": report.passed(), "report": report })).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &serde_json::json!({ "passed": report.passed(), "report": report })
+            )
+            .unwrap_or_default()
+        );
     } else if !verbosity.quiet {
         for f in &report.findings {
             println!("{:<7} {}: {}", f.severity, f.check, f.message);
         }
-        println!("{}: {} ({} fatigue layer(s) checked)", args.shot.display(), if report.passed() { "passed" } else { "FAILED" }, report.layers_checked.len());
+        println!(
+            "{}: {} ({} fatigue layer(s) checked)",
+            args.shot.display(),
+            if report.passed() { "passed" } else { "FAILED" },
+            report.layers_checked.len()
+        );
     }
-    Ok(if report.passed() { EXIT_OK } else { EXIT_CHECK_FAILED })
+    Ok(if report.passed() {
+        EXIT_OK
+    } else {
+        EXIT_CHECK_FAILED
+    })
 }

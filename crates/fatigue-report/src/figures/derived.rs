@@ -13,45 +13,132 @@ pub fn figure(features: &Features, params: &FrameParams, tags: &[f64], layout: &
     let columns = layout.plot_columns();
     let curve = |values: &[f32]| to_f64(values);
     let panel = |name: &str, y_label: &str, parameter: &str, values: Vec<f64>| {
-        let mut panel = Panel::new(format!("{name}  ·  {}", provenance_word(params.provenance_of(parameter))), y_label);
-        let series = Uniform { samples: &values, start_s: params.start_s, rate_hz: params.fps };
-        panel.traces.push(trace(series, x_range, columns, palette::SIGNAL));
+        let mut panel = Panel::new(
+            format!(
+                "{name}  ·  {}",
+                provenance_word(params.provenance_of(parameter))
+            ),
+            y_label,
+        );
+        let series = Uniform {
+            samples: &values,
+            start_s: params.start_s,
+            rate_hz: params.fps,
+        };
+        panel
+            .traces
+            .push(trace(series, x_range, columns, palette::SIGNAL));
         panel
     };
 
-    let mut heart_rate = panel("heart rate", "heart rate (bpm)", "heart_rate_bpm", curve(&params.heart_rate_bpm));
+    let mut heart_rate = panel(
+        "heart rate",
+        "heart rate (bpm)",
+        "heart_rate_bpm",
+        curve(&params.heart_rate_bpm),
+    );
     if let Some((times, rates, source)) = per_beat_rates(features) {
         heart_rate.caption = format!("{}  ·  dots: per beat from {source}", heart_rate.caption);
-        heart_rate.markers.push(Markers { points: zip_points(times, rates), color: palette::PER_EVENT, over_traces: false });
+        heart_rate.markers.push(Markers {
+            points: zip_points(times, rates),
+            color: palette::PER_EVENT,
+            over_traces: false,
+        });
         heart_rate.traces[0].width_px = 2;
     }
-    let mut breathing = panel("breathing rate", "breaths/min", "resp_rate_bpm", curve(&params.resp_rate_bpm));
+    let mut breathing = panel(
+        "breathing rate",
+        "breaths/min",
+        "resp_rate_bpm",
+        curve(&params.resp_rate_bpm),
+    );
     if let Some(r) = &features.resp {
         breathing.caption = format!("{}  ·  dots: per breath", breathing.caption);
-        breathing.markers.push(Markers { points: zip_points(&r.breath_onsets_s, &r.rate_bpm), color: palette::PER_EVENT, over_traces: false });
+        breathing.markers.push(Markers {
+            points: zip_points(&r.breath_onsets_s, &r.rate_bpm),
+            color: palette::PER_EVENT,
+            over_traces: false,
+        });
         breathing.traces[0].width_px = 2;
     }
-    let lungs = panel("lung volume", "volume (L)", "lung_volume_l", curve(&params.lung_volume_l));
-    let heart = panel("heart volume", "volume (mL)", "heart_volume_ml", curve(&params.heart_volume_ml));
-    let mut flush = panel("skin flushing", "flush (0..1)", "flush", curve(&params.flush));
+    let lungs = panel(
+        "lung volume",
+        "volume (L)",
+        "lung_volume_l",
+        curve(&params.lung_volume_l),
+    );
+    let heart = panel(
+        "heart volume",
+        "volume (mL)",
+        "heart_volume_ml",
+        curve(&params.heart_volume_ml),
+    );
+    let mut flush = panel(
+        "skin flushing",
+        "flush (0..1)",
+        "flush",
+        curve(&params.flush),
+    );
     flush.fixed_y = Some((0.0, 1.0));
-    let mut sweat = panel("skin wetness", "sweat (0..1)", "sweat", curve(&params.sweat));
+    let mut sweat = panel(
+        "skin wetness",
+        "sweat (0..1)",
+        "sweat",
+        curve(&params.sweat),
+    );
     sweat.fixed_y = Some((0.0, 1.0));
-    let glands = panel("active sweat glands, N = (Gt - Ga) / Gg (Price and Thomas 1957)", "glands (N)", "active_glands", curve(&params.active_glands));
+    let glands = panel(
+        "active sweat glands, N = (Gt - Ga) / Gg (Price and Thomas 1957)",
+        "glands (N)",
+        "active_glands",
+        curve(&params.active_glands),
+    );
     let (baseline, baseline_source) = temperature_baseline(features, params);
-    let change: Vec<f64> = params.skin_temp_c.iter().map(|&t| t as f64 - baseline).collect();
-    let mut temperature = panel("skin temperature change", "change (°C)", "skin_temp_c", change);
-    temperature.caption = format!("{}  ·  from {baseline:.2} °C ({baseline_source})", temperature.caption);
+    let change: Vec<f64> = params
+        .skin_temp_c
+        .iter()
+        .map(|&t| t as f64 - baseline)
+        .collect();
+    let mut temperature = panel(
+        "skin temperature change",
+        "change (°C)",
+        "skin_temp_c",
+        change,
+    );
+    temperature.caption = format!(
+        "{}  ·  from {baseline:.2} °C ({baseline_source})",
+        temperature.caption
+    );
 
     let (events, mut key) = event_lines(features, tags, features.mocap_start_s);
-    key.insert(0, KeyEntry { label: format!("per frame at {} fps", params.fps), color: palette::SIGNAL, glyph: Glyph::Line });
-    key.push(KeyEntry { label: "per beat / per breath".into(), color: palette::PER_EVENT, glyph: Glyph::Dot });
+    key.insert(
+        0,
+        KeyEntry {
+            label: format!("per frame at {} fps", params.fps),
+            color: palette::SIGNAL,
+            glyph: Glyph::Line,
+        },
+    );
+    key.push(KeyEntry {
+        label: "per beat / per breath".into(),
+        color: palette::PER_EVENT,
+        glyph: Glyph::Dot,
+    });
     Figure {
         name: "derived",
         title: "Derived parameters (what drives the character)".into(),
         x_label: "time (s)".into(),
         x_range,
-        panels: vec![heart_rate, breathing, lungs, heart, flush, sweat, glands, temperature],
+        panels: vec![
+            heart_rate,
+            breathing,
+            lungs,
+            heart,
+            flush,
+            sweat,
+            glands,
+            temperature,
+        ],
         events,
         key,
     }
@@ -71,11 +158,20 @@ fn per_beat_rates(features: &Features) -> Option<(&[f64], &[f64], &'static str)>
     if let Some(e) = features.ekg.as_ref().filter(|e| !e.r_peaks_s.is_empty()) {
         return Some((&e.r_peaks_s, &e.hr_bpm, "EKG"));
     }
-    features.bvp.as_ref().filter(|b| !b.pulse_peaks_s.is_empty()).map(|b| (b.pulse_peaks_s.as_slice(), b.rate_bpm.as_slice(), "BVP"))
+    features
+        .bvp
+        .as_ref()
+        .filter(|b| !b.pulse_peaks_s.is_empty())
+        .map(|b| (b.pulse_peaks_s.as_slice(), b.rate_bpm.as_slice(), "BVP"))
 }
 
 fn zip_points(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
-    times.iter().zip(values).filter(|(t, v)| t.is_finite() && v.is_finite()).map(|(&t, &v)| (t, v)).collect()
+    times
+        .iter()
+        .zip(values)
+        .filter(|(t, v)| t.is_finite() && v.is_finite())
+        .map(|(&t, &v)| (t, v))
+        .collect()
 }
 
 /// The resting temperature the change is measured from: conditioning's baseline when the
@@ -83,6 +179,9 @@ fn zip_points(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
 fn temperature_baseline(features: &Features, params: &FrameParams) -> (f64, &'static str) {
     match &features.temp {
         Some(t) if t.baseline_c.is_finite() => (t.baseline_c, "resting baseline"),
-        _ => (params.skin_temp_c.first().map(|&t| t as f64).unwrap_or(0.0), "first frame"),
+        _ => (
+            params.skin_temp_c.first().map(|&t| t as f64).unwrap_or(0.0),
+            "first frame",
+        ),
     }
 }

@@ -28,38 +28,95 @@ pub struct MotionSummary {
     pub head_height_range: Option<(f64, f64)>,
 }
 
-pub fn figure(capture: &Capture, features: &Features, bvh: &Bvh, placement: &Placement, layout: &Layout) -> (Figure, MotionSummary) {
+pub fn figure(
+    capture: &Capture,
+    features: &Features,
+    bvh: &Bvh,
+    placement: &Placement,
+    layout: &Layout,
+) -> (Figure, MotionSummary) {
     let columns = layout.plot_columns();
     let offset = placement.offset_s;
     let x_range = (offset, offset + bvh.duration_s().max(bvh.frame_time));
     let head = head_joint(bvh, placement.head_joint.as_deref());
     let scale = placement.scale_m.unwrap_or(1.0);
     let heights: Vec<f64> = match head {
-        Some(j) => (0..bvh.frame_count()).map(|f| bvh.world_positions(f)[j].y as f64 * scale).collect(),
+        Some(j) => (0..bvh.frame_count())
+            .map(|f| bvh.world_positions(f)[j].y as f64 * scale)
+            .collect(),
         None => Vec::new(),
     };
-    let height_unit = if placement.scale_m.is_some() { "m".to_string() } else { "BVH file units".to_string() };
-    let head_name = head.map(|j| bvh.joints[j].name.clone()).unwrap_or_else(|| "none".into());
+    let height_unit = if placement.scale_m.is_some() {
+        "m".to_string()
+    } else {
+        "BVH file units".to_string()
+    };
+    let head_name = head
+        .map(|j| bvh.joints[j].name.clone())
+        .unwrap_or_else(|| "none".into());
 
     let mut panels = Vec::new();
     let mut head_panel = Panel::new(
-        format!("head height: joint '{head_name}' of {} ({} frames at {:.0} fps, Y up)", file_name(&bvh.source), bvh.frame_count(), bvh.fps()),
+        format!(
+            "head height: joint '{head_name}' of {} ({} frames at {:.0} fps, Y up)",
+            file_name(&bvh.source),
+            bvh.frame_count(),
+            bvh.fps()
+        ),
         format!("height ({height_unit})"),
     );
-    head_panel.traces.push(trace(Uniform { samples: &heights, start_s: offset, rate_hz: bvh.fps() }, x_range, columns, palette::MOCAP));
+    head_panel.traces.push(trace(
+        Uniform {
+            samples: &heights,
+            start_s: offset,
+            rate_hz: bvh.fps(),
+        },
+        x_range,
+        columns,
+        palette::MOCAP,
+    ));
     panels.push(head_panel);
-    for (role, label) in [(Role::Resp, "respiration"), (Role::Temp, "skin temperature"), (Role::Gsr, "skin conductance")] {
-        let Some(channel) = capture.channel(role) else { continue };
-        let mut panel = Panel::new(format!("{label}: channel '{}'", channel.name), format!("{} ({})", short(role), display_unit(&channel.unit)));
+    for (role, label) in [
+        (Role::Resp, "respiration"),
+        (Role::Temp, "skin temperature"),
+        (Role::Gsr, "skin conductance"),
+    ] {
+        let Some(channel) = capture.channel(role) else {
+            continue;
+        };
+        let mut panel = Panel::new(
+            format!("{label}: channel '{}'", channel.name),
+            format!("{} ({})", short(role), display_unit(&channel.unit)),
+        );
         panel.empty_note = "the capture does not cover the mocap take".into();
-        let series = Uniform { samples: &channel.samples, start_s: channel.start_s, rate_hz: channel.rate_hz };
-        panel.traces.push(trace(series, x_range, columns, palette::SIGNAL));
+        let series = Uniform {
+            samples: &channel.samples,
+            start_s: channel.start_s,
+            rate_hz: channel.rate_hz,
+        };
+        panel
+            .traces
+            .push(trace(series, x_range, columns, palette::SIGNAL));
         panels.push(panel);
     }
 
     let (events, mut key) = event_lines(features, &tag_times(capture), Some(offset));
-    key.insert(0, KeyEntry { label: "mocap".into(), color: palette::MOCAP, glyph: Glyph::Line });
-    key.insert(1, KeyEntry { label: "biosignal".into(), color: palette::SIGNAL, glyph: Glyph::Line });
+    key.insert(
+        0,
+        KeyEntry {
+            label: "mocap".into(),
+            color: palette::MOCAP,
+            glyph: Glyph::Line,
+        },
+    );
+    key.insert(
+        1,
+        KeyEntry {
+            label: "biosignal".into(),
+            color: palette::SIGNAL,
+            glyph: Glyph::Line,
+        },
+    );
     let summary = MotionSummary {
         head_joint: head_name,
         frames: bvh.frame_count(),
@@ -90,14 +147,20 @@ fn short(role: Role) -> &'static str {
 }
 
 fn file_name(path: &std::path::Path) -> String {
-    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string())
 }
 
 /// The joint to follow: the one asked for, else a joint called "Head" (any case), else one
 /// whose name contains "head", else the highest joint of the rest pose. `None` for no joints.
 pub fn head_joint(bvh: &Bvh, asked: Option<&str>) -> Option<usize> {
     if let Some(name) = asked {
-        if let Some(j) = bvh.joints.iter().position(|j| j.name.eq_ignore_ascii_case(name)) {
+        if let Some(j) = bvh
+            .joints
+            .iter()
+            .position(|j| j.name.eq_ignore_ascii_case(name))
+        {
             return Some(j);
         }
     }
@@ -109,7 +172,10 @@ pub fn head_joint(bvh: &Bvh, asked: Option<&str>) -> Option<usize> {
         return Some(j);
     }
     let rest = bvh.world_transforms_of(&bvh.rest_local_transforms());
-    rest.iter().enumerate().max_by(|a, b| a.1.position.y.total_cmp(&b.1.position.y)).map(|(j, _)| j)
+    rest.iter()
+        .enumerate()
+        .max_by(|a, b| a.1.position.y.total_cmp(&b.1.position.y))
+        .map(|(j, _)| j)
 }
 
 #[cfg(test)]
@@ -131,8 +197,20 @@ mod tests {
 
     #[test]
     fn the_head_is_found_by_name_else_by_height() {
-        assert_eq!(head_joint(&take(["Hips", "Neck", "HEAD"]), None), Some(2), "by name, any case");
-        assert_eq!(head_joint(&take(["Hips", "Neck", "LeftUpLeg"]), Some("leftupleg")), Some(2), "the one asked for");
-        assert_eq!(head_joint(&take(["pelvis", "skull", "foot"]), None), Some(1), "the highest joint at rest");
+        assert_eq!(
+            head_joint(&take(["Hips", "Neck", "HEAD"]), None),
+            Some(2),
+            "by name, any case"
+        );
+        assert_eq!(
+            head_joint(&take(["Hips", "Neck", "LeftUpLeg"]), Some("leftupleg")),
+            Some(2),
+            "the one asked for"
+        );
+        assert_eq!(
+            head_joint(&take(["pelvis", "skull", "foot"]), None),
+            Some(1),
+            "the highest joint at rest"
+        );
     }
 }
