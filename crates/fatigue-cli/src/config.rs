@@ -78,10 +78,12 @@ fn push_flag(
                 push_flag(out, key, item, source)?;
             }
         }
-        other => return Err(format!(
+        other => {
+            return Err(format!(
             "{}: '{key}' = {other} is not a flag value (use a string, number, boolean or array)",
             source.display()
-        )),
+        ))
+        }
     }
     Ok(())
 }

@@ -18,7 +18,9 @@ pub enum ModelArg {
     Sine,
 }
 
-/// Author the fatigue layer set over a base asset: chest points (or blend shapes),
+/// Author the fatigue layer set over a base asset (the main job).
+///
+/// Chest points (or blend shapes),
 /// internal organs, skin flush/sweat primvars and material hookups, face weights, sweat
 /// droplets, the mocap's SkelAnimation and FatigueAPI, plus shot.usda to open. The base
 /// file is never written.

@@ -9,7 +9,9 @@ pub enum SexArg {
     Female,
 }
 
-/// Write the procedural humanoid: a UsdSkel skeleton with standard joint names, smooth
+/// Write the procedural humanoid character.
+///
+/// A UsdSkel skeleton with standard joint names, smooth
 /// normalized skin weights, UVs, normals, jawOpen and nostrilFlare blend shapes, region
 /// GeomSubsets and a UsdPreviewSurface skin, scaled to height, mass and sex.
 #[derive(Args, Debug)]

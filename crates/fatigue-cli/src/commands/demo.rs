@@ -8,7 +8,9 @@ use std::path::PathBuf;
 /// The embedded default character (scenes/character.usda, made by `fatigue-usd character`).
 pub const DEFAULT_CHARACTER: &str = include_str!("../../../../scenes/character.usda");
 
-/// A whole shot from nothing: the procedural character, a synthetic capture and a
+/// A whole shot from nothing (no data needed).
+///
+/// The procedural character, a synthetic capture and a
 /// built-in exercise motion, authored like a real take.
 #[derive(Args, Debug)]
 #[command(after_help = "Example:\n  fatigue-usd demo --out shot && usdview shot/shot.usda")]

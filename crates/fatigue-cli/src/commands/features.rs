@@ -2,7 +2,9 @@ use crate::{Failure, Verbosity, EXIT_OK};
 use clap::Args;
 use std::path::PathBuf;
 
-/// Condition a capture and print its features: R peaks and heart rate, pulses, breaths,
+/// Condition a capture and print its features.
+///
+/// R peaks and heart rate, pulses, breaths,
 /// sweat glands, temperature baseline.
 #[derive(Args, Debug)]
 #[command(

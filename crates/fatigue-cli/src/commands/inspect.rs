@@ -2,6 +2,8 @@ use crate::{Failure, Verbosity, EXIT_OK};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
+/// Summarize a capture, a layer or a shot, or a base asset's body regions.
+///
 /// A readable summary of a capture (channels, rates, events) or of a USD layer or shot
 /// (frames, prims, attributes, value ranges); with --regions, the body regions found on a
 /// base asset.

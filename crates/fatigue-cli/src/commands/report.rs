@@ -3,7 +3,9 @@ use clap::Args;
 use fatigue_physiology::{Model, ParamOptions, Profile, Sex};
 use std::path::PathBuf;
 
-/// Plot a capture and what the pipeline makes of it: every raw channel with R peaks,
+/// Plot a capture and what the pipeline makes of it (PNG, SVG, HTML).
+///
+/// Every raw channel with R peaks,
 /// pulses and breaths marked, the derived per-frame curves, and (with --mocap) head height
 /// against respiration, temperature and GSR. Writes PNG and SVG figures and report.html.
 #[derive(Args, Debug)]

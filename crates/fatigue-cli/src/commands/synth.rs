@@ -3,7 +3,9 @@ use clap::Args;
 use fatigue_physiology::synth::{Exercise, SynthOptions};
 use std::path::PathBuf;
 
-/// Write a synthetic 2048 Hz capture (EKG, BVP, GSR, respiration, skin temperature, TTL)
+/// Write a synthetic 2048 Hz capture with its ground truth.
+///
+/// EKG, BVP, GSR, respiration, skin temperature and TTL
 /// in the project CSV format, with its ground truth (R peaks, breaths, parameter curves).
 #[derive(Args, Debug)]
 #[command(

@@ -2,7 +2,9 @@ use crate::{Failure, Verbosity, EXIT_CHECK_FAILED, EXIT_OK};
 use clap::Args;
 use std::path::PathBuf;
 
-/// Validate a shot: UsdValidation on the composed stage plus fatigue-usd's own rules
+/// Validate a shot: UsdValidation plus fatigue-usd's own rules.
+///
+/// UsdValidation on the composed stage plus fatigue-usd's own rules
 /// (overs land on prims the base defines, point counts match, SkelAnimation arrays match
 /// joints, units match the base, no absolute paths).
 #[derive(Args, Debug)]
