@@ -69,18 +69,14 @@ impl<'py> Layer<'py> {
     pub fn create(pxr: &Pxr<'py>, path: &Path) -> Result<Self, PxrError> {
         let temp_path = temporary_sibling(path);
         let _ = std::fs::remove_file(&temp_path);
-        let ctx = || format!("{}: creating layer", path.display());
-        let layer = pxr
-            .sdf
-            .getattr("Layer")
-            .and_then(|l| l.call_method1("CreateNew", (temp_path.to_string_lossy().as_ref(),)))
-            .context(ctx)?;
-        if layer.is_none() {
-            return Err(PxrError::Asset {
-                path: path.display().to_string(),
-                message: "pxr could not create the layer".into(),
-            });
-        }
+        let layer = sdf_layer_call(
+            pxr,
+            "CreateNew",
+            &temp_path,
+            path,
+            "creating layer",
+            "pxr could not create the layer",
+        )?;
         Ok(Layer {
             pxr_layer: layer,
             final_path: Some(path.to_path_buf()),
@@ -113,18 +109,14 @@ impl<'py> Layer<'py> {
 
     /// Open an existing layer (read-only use; `save` is not offered for it).
     pub fn open(pxr: &Pxr<'py>, path: &Path) -> Result<Self, PxrError> {
-        let ctx = || format!("{}: opening layer", path.display());
-        let layer = pxr
-            .sdf
-            .getattr("Layer")
-            .and_then(|l| l.call_method1("FindOrOpen", (path.to_string_lossy().as_ref(),)))
-            .context(ctx)?;
-        if layer.is_none() {
-            return Err(PxrError::Asset {
-                path: path.display().to_string(),
-                message: "not a USD layer pxr can open".into(),
-            });
-        }
+        let layer = sdf_layer_call(
+            pxr,
+            "FindOrOpen",
+            path,
+            path,
+            "opening layer",
+            "not a USD layer pxr can open",
+        )?;
         Ok(Layer {
             pxr_layer: layer,
             final_path: None,
@@ -595,6 +587,29 @@ impl Drop for Layer<'_> {
             let _ = std::fs::remove_file(temp);
         }
     }
+}
+
+/// `Sdf.Layer.<method>(file)`, with errors naming `shown` (the path the user knows).
+fn sdf_layer_call<'py>(
+    pxr: &Pxr<'py>,
+    method: &str,
+    file: &Path,
+    shown: &Path,
+    doing: &str,
+    if_none: &str,
+) -> Result<Bound<'py, PyAny>, PxrError> {
+    let layer = pxr
+        .sdf
+        .getattr("Layer")
+        .and_then(|l| l.call_method1(method, (file.to_string_lossy().as_ref(),)))
+        .context(|| format!("{}: {doing}", shown.display()))?;
+    if layer.is_none() {
+        return Err(PxrError::Asset {
+            path: shown.display().to_string(),
+            message: if_none.into(),
+        });
+    }
+    Ok(layer)
 }
 
 /// `dir/.name.tmp-PID.ext` — same folder (so the rename is atomic), same extension (so
