@@ -34,7 +34,6 @@ pub struct StagedOutput {
     out: PathBuf,
     staging: PathBuf,
     files: Vec<String>,
-    committed: bool,
 }
 
 impl StagedOutput {
@@ -89,7 +88,6 @@ impl StagedOutput {
             out: out_abs,
             staging,
             files: Vec::new(),
-            committed: false,
         })
     }
 
@@ -111,7 +109,7 @@ impl StagedOutput {
     }
 
     /// Move every staged file into `out`. Returns their final paths.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+    pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
         std::fs::create_dir_all(&self.out).map_err(io(&self.out))?;
         let mut done = Vec::new();
         for name in &self.files {
@@ -126,7 +124,6 @@ impl StagedOutput {
             std::fs::rename(&from, &to).map_err(io(&to))?;
             done.push(to);
         }
-        self.committed = true;
         Ok(done)
     }
 }
@@ -138,7 +135,6 @@ impl Drop for StagedOutput {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .retain(|p| p != &self.staging);
-        let _ = self.committed;
     }
 }
 

@@ -6,7 +6,7 @@ use crate::layers::{self, anatomy, chest, droplets, face, motion, skin, state, S
 use crate::output::{relative_asset_path, StagedOutput};
 use crate::shot;
 use fatigue_motion::SkelAnimation;
-use fatigue_physiology::{FrameParams, Model, ParamOptions, Profile};
+use fatigue_physiology::{Model, ParamOptions, Profile};
 use fatigue_pxr::{with_pxr, Pxr};
 use fatigue_rig::regions::{find_regions, MeshRegions, RegionConfig};
 use fatigue_rig::Character;
@@ -355,7 +355,7 @@ fn author_with(
     let writes_layers = plan.write_layers;
     let mut sublayers: Vec<String> = Vec::new();
     let mut warnings: Vec<String> = features.warnings.clone();
-    warnings.extend(params_warnings(&params));
+    warnings.extend(params.warnings.iter().cloned());
 
     // state: FatigueAPI on the root.
     let root_prim = character.root.clone();
@@ -853,10 +853,6 @@ fn model_token(model: Model) -> &'static str {
         Model::Data => "data",
         Model::Sine => "sine",
     }
-}
-
-fn params_warnings(params: &FrameParams) -> Vec<String> {
-    params.warnings.clone()
 }
 
 fn truncate_animation(a: &mut SkelAnimation, frames: usize) {
