@@ -17,5 +17,5 @@ fi
 "$venv/bin/python" -c "import neurokit2, wfdb, numpy, scipy, pandas" 2>/dev/null ||
     "$venv/bin/pip" install --quiet neurokit2 wfdb numpy scipy pandas
 target="${CARGO_TARGET_DIR:-$root/target}"
-(cd "$root" && CARGO_TARGET_DIR="$target" cargo build --release --quiet -p fatigue-signals --example bench --example mitdb_score)
+(cd "$root" && CARGO_TARGET_DIR="$target" cargo build --release --quiet -p fatigue-signals --example bench --example mitdb_score --example e4_hr)
 exec "$venv/bin/python" "$root/benches/signals_peer.py" --target-dir "$target"

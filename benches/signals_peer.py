@@ -9,6 +9,12 @@ Accuracy: R peaks on MIT-BIH 100 and 105 (lead MLII) against the reference beat 
 150 ms tolerance, one-to-one matching (nearest unused detection first), beat codes only, for
 NeuroKit2's ecg_peaks (default method), wfdb's XQRS, and ours (parsed from `mitdb_score`).
 
+E4 heart rate: on the two E4 sessions, the rate NeuroKit2's ppg_process (default method)
+finds in the same BVP, scored against HR.csv exactly as our `e4_hr` example scores ours (for
+each HR.csv second t, the median of 60 / interval over the pulses in (t - 10 s, t]), next to
+ours (parsed from `e4_hr`). Also each side's mean rate over the seated rest before the first
+tag, against HR.csv's mean there: a check on the reference.
+
 Run through benches/signals.sh, which makes the venv and builds the examples:
     python benches/signals_peer.py --target-dir DIR
 """
@@ -132,6 +138,72 @@ def accuracy(mitdb_bin):
             print(f"{record:>6} {'fatigue-signals':<22} {se:7.2f} {pp:7.2f} {tp:6d} {fn:4d} {fp:4d}")
 
 
+def read_e4_column(path):
+    """An Empatica CSV: start time, rate, then one sample a line (first column)."""
+    import numpy as np
+
+    with open(path) as f:
+        lines = f.read().splitlines()
+    rate = float(lines[1].split(",")[0])
+    return rate, np.array([float(v.split(",")[0]) for v in lines[2:] if v.strip()])
+
+
+def windowed_median_rate(pulses_s, report_times_s, window_s=10.0):
+    import numpy as np
+
+    intervals = np.diff(pulses_s)
+    ends = pulses_s[1:]
+    out = []
+    for t in report_times_s:
+        inside = intervals[(ends > t - window_s) & (ends <= t) & (intervals > 0)]
+        out.append(np.median(60.0 / inside) if len(inside) else np.nan)
+    return np.array(out)
+
+
+def e4_heart_rate(e4_bin):
+    import numpy as np
+    import neurokit2 as nk
+
+    root = os.path.join(DATA, "exercise", "e4")
+    ours = {}
+    for line in run([e4_bin, root]).splitlines():
+        m = re.match(r"(\S+): \d+ HR reports, (\d+) pulses, median \|ours - HR.csv\| = ([0-9.]+) bpm", line)
+        if m:
+            ours.setdefault(m.group(1), {})["mae"] = (float(m.group(3)), int(m.group(2)))
+        m = re.match(r"(\S+): seated rest .*= ([0-9.]+) bpm; HR.csv mean ([0-9.]+) bpm", line)
+        if m:
+            ours.setdefault(m.group(1), {})["rest"] = (float(m.group(2)), float(m.group(3)))
+    print("\nE4 heart rate from BVP against the device's HR.csv (10 s windows, median abs error; bar 5 bpm)")
+    print(f"{'session':<14} {'detector':<22} {'pulses':>6} {'median err':>10} {'rest bpm':>8} {'HR.csv rest':>11}")
+    for session in ["AEROBIC/S01", "ANAEROBIC/S01"]:
+        folder = os.path.join(root, session)
+        bvp_rate, bvp = read_e4_column(os.path.join(folder, "BVP.csv"))
+        _, hr = read_e4_column(os.path.join(folder, "HR.csv"))
+        with open(os.path.join(folder, "BVP.csv")) as f:
+            bvp_start = f.readline().strip()
+        with open(os.path.join(folder, "HR.csv")) as f:
+            hr_start = f.readline().strip()
+        # HR.csv starts 10 s after the BVP (Empatica: the first 10 s initialise the average).
+        from datetime import datetime
+
+        offset = (datetime.fromisoformat(hr_start) - datetime.fromisoformat(bvp_start)).total_seconds()
+        times = offset + np.arange(len(hr))
+        with open(os.path.join(folder, "tags.csv")) as f:
+            first_tag = (datetime.fromisoformat(f.readline().strip()) - datetime.fromisoformat(bvp_start)).total_seconds()
+        _, info = nk.ppg_process(bvp, sampling_rate=bvp_rate)
+        pulses = np.asarray(info["PPG_Peaks"], dtype=float) / bvp_rate
+        errors = np.abs(windowed_median_rate(pulses, times) - hr)
+        errors = errors[~np.isnan(errors)]
+        at_rest = pulses[(pulses >= times[0]) & (pulses < first_tag)]
+        rest_rate = 60.0 * (len(at_rest) - 1) / (at_rest[-1] - at_rest[0])
+        hr_rest = hr[(times >= times[0]) & (times < first_tag)].mean()
+        print(f"{session:<14} {'NeuroKit2 ppg_process':<22} {len(pulses):6d} {np.median(errors):10.2f} {rest_rate:8.1f} {hr_rest:11.1f}")
+        if session in ours and "mae" in ours[session]:
+            mae, count = ours[session]["mae"]
+            rest, device = ours[session].get("rest", (float("nan"), float("nan")))
+            print(f"{session:<14} {'fatigue-signals':<22} {count:6d} {mae:10.2f} {rest:8.1f} {device:11.1f}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--target-dir", default=os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")))
@@ -139,7 +211,8 @@ def main():
     examples = os.path.join(args.target_dir, "release", "examples")
     bench_bin = os.path.join(examples, "bench")
     mitdb_bin = os.path.join(examples, "mitdb_score")
-    for binary in (bench_bin, mitdb_bin):
+    e4_bin = os.path.join(examples, "e4_hr")
+    for binary in (bench_bin, mitdb_bin, e4_bin):
         if not os.path.isfile(binary):
             sys.exit(f"{binary} not built: cargo build --release -p fatigue-signals --examples")
     with tempfile.TemporaryDirectory() as scratch:
@@ -148,6 +221,10 @@ def main():
         accuracy(mitdb_bin)
     else:
         print(f"\nSKIP accuracy: {os.path.join(DATA, 'ecg', 'mitdb')} not found (../shared/data absent)")
+    if os.path.isdir(os.path.join(DATA, "exercise", "e4")):
+        e4_heart_rate(e4_bin)
+    else:
+        print(f"\nSKIP E4: {os.path.join(DATA, 'exercise', 'e4')} not found (../shared/data absent)")
 
 
 if __name__ == "__main__":

@@ -104,10 +104,17 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
     }
     // Each channel's conditioning holds a dozen full-rate intermediates; run them side
     // by side only while that stays small, so an hour-long capture keeps memory bounded.
-    let parallel = capture.channels.iter().map(|c| c.samples.len()).sum::<usize>() <= PARALLEL_SAMPLE_LIMIT;
-    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = maybe_join(parallel,
+    let parallel = capture
+        .channels
+        .iter()
+        .map(|c| c.samples.len())
+        .sum::<usize>()
+        <= PARALLEL_SAMPLE_LIMIT;
+    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = maybe_join(
+        parallel,
         || {
-            maybe_join(parallel,
+            maybe_join(
+                parallel,
                 || run(ekg_channel, 2.0, |c, x| ekg_features(c, x, options)),
                 || {
                     run(capture.channel(Role::Bvp), 3.0, |c, x| {
@@ -117,9 +124,11 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
             )
         },
         || {
-            maybe_join(parallel,
+            maybe_join(
+                parallel,
                 || {
-                    maybe_join(parallel,
+                    maybe_join(
+                        parallel,
                         || {
                             run(capture.channel(Role::Gsr), 2.0, |c, x| {
                                 gsr::process(x, c.rate_hz, c.start_s)
@@ -312,7 +321,11 @@ mod tests {
 const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
 
 /// `rayon::join` when `parallel`, else the two calls in order (same results either way).
-fn maybe_join<A: Send, B: Send>(parallel: bool, a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+fn maybe_join<A: Send, B: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
     if parallel {
         rayon::join(a, b)
     } else {

@@ -101,11 +101,7 @@ struct Meta {
 }
 
 /// Parse CSV/TSV capture bytes; `path` names the source in errors. Public for the fuzz targets.
-pub fn parse(
-    bytes: &[u8],
-    path: &Path,
-    options: &ReadOptions,
-) -> Result<Capture, SignalError> {
+pub fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
     let err = |line: usize, message: String| SignalError::Parse {
         path: path.to_path_buf(),
         line,
