@@ -70,7 +70,9 @@ fn bvh_frame_count_is_not_trusted_for_allocation() {
     // 'Frames: 100000000000000' once reserved 2.4 PB up front and aborted the process.
     let text = "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\nMOTION\n\
                 Frames: 100000000000000\nFrame Time: 0.1\n1\n";
-    let error = parse_bvh(text, Path::new("huge.bvh")).unwrap_err().to_string();
+    let error = parse_bvh(text, Path::new("huge.bvh"))
+        .unwrap_err()
+        .to_string();
     assert!(
         error.starts_with("huge.bvh:") && error.contains("only 1 frame lines"),
         "{error}"
@@ -85,7 +87,9 @@ fn bvh_nesting_is_bounded_not_a_stack_overflow() {
     text += &"JOINT b\n{\nOFFSET 0 0 0\n".repeat(depth);
     text += &"}\n".repeat(depth + 1);
     text += "MOTION\nFrames: 0\nFrame Time: 0.1\n";
-    let error = parse_bvh(&text, Path::new("deep.bvh")).unwrap_err().to_string();
+    let error = parse_bvh(&text, Path::new("deep.bvh"))
+        .unwrap_err()
+        .to_string();
     assert!(error.contains("nest deeper than"), "{error}");
     // The error points at the 256th JOINT, the first one below the limit: line 5 + 3 * 255.
     assert!(error.starts_with("deep.bvh:770:"), "{error}");
@@ -95,7 +99,10 @@ fn bvh_nesting_is_bounded_not_a_stack_overflow() {
     text += &"JOINT b\n{\nOFFSET 0 0 0\n".repeat(60);
     text += &"}\n".repeat(61);
     text += "MOTION\nFrames: 0\nFrame Time: 0.1\n";
-    assert_eq!(parse_bvh(&text, Path::new("ok.bvh")).unwrap().joints.len(), 61);
+    assert_eq!(
+        parse_bvh(&text, Path::new("ok.bvh")).unwrap().joints.len(),
+        61
+    );
 }
 
 #[test]
@@ -123,9 +130,18 @@ fn c3d_parameter_data_length_overflow_is_an_error() {
 #[test]
 fn c3d_absurd_float_counts_are_errors() {
     let expectations = [
-        ("points-float-huge.c3d", "points: more than a C3D file can hold"),
-        ("analog-channels-float-huge.c3d", "analog channels: more than a C3D file can hold"),
-        ("frames-float-huge.c3d", "data ends after 1 of 18446744073709551615 frames"),
+        (
+            "points-float-huge.c3d",
+            "points: more than a C3D file can hold",
+        ),
+        (
+            "analog-channels-float-huge.c3d",
+            "analog channels: more than a C3D file can hold",
+        ),
+        (
+            "frames-float-huge.c3d",
+            "data ends after 1 of 18446744073709551615 frames",
+        ),
         ("frames-without-points.c3d", "no points or analog channels"),
     ];
     for (name, expected) in expectations {

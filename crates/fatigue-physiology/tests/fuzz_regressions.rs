@@ -30,7 +30,10 @@ fn replay(name: &str, text: &str) {
     match Profile::from_toml_str(text, name) {
         Err(error) => {
             let message = error.to_string();
-            assert!(message.contains(name), "error does not name {name}: {message}");
+            assert!(
+                message.contains(name),
+                "error does not name {name}: {message}"
+            );
         }
         Ok(profile) => {
             let lungs = profile.lung_volumes();

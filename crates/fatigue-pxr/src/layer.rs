@@ -401,7 +401,7 @@ impl<'py> Layer<'py> {
     ) -> Result<(), PxrError> {
         let v = value.to_python(pxr)?;
         self.pxr_layer
-            .call_method1("SetTimeSample", (attr_path, time, v))
+            .call_method1(pyo3::intern!(pxr.py, "SetTimeSample"), (attr_path, time, v))
             .context(|| format!("setting a time sample at {time}"))?;
         Ok(())
     }

@@ -27,7 +27,7 @@ pub use read::{
     read_character, read_preview_surfaces, read_stage_summary, PreviewSurface, StageSummary,
 };
 pub use validate::{validate_shot, Finding, ValidationReport, GENERATOR, GENERATOR_KEY};
-pub use value::Value;
+pub use value::{ArrayFill, Value};
 
 /// Release the GIL (or stay detached) while pure-Rust work runs.
 pub use python::detached;

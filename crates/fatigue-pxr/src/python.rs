@@ -16,6 +16,8 @@ pub struct Pxr<'py> {
     pub usd: Bound<'py, PyModule>,
     pub vt: Bound<'py, PyModule>,
     pub np: Bound<'py, PyModule>,
+    /// How numeric arrays become Vt arrays with this pxr (probed at import).
+    pub array_fill: crate::value::ArrayFill,
 }
 
 impl<'py> Pxr<'py> {
@@ -30,13 +32,16 @@ impl<'py> Pxr<'py> {
         ) {
             (Ok(sdf), Ok(usd), Ok(vt), Ok(np)) => {
                 crate::schema::register(py);
-                Ok(Pxr {
+                let mut pxr = Pxr {
                     py,
                     sdf,
                     usd,
                     vt,
                     np,
-                })
+                    array_fill: crate::value::ArrayFill::FromNumpy,
+                };
+                pxr.array_fill = crate::value::ArrayFill::probe(&pxr);
+                Ok(pxr)
             }
             (sdf, usd, vt, np) => {
                 let failure = [sdf.err(), usd.err(), vt.err(), np.err()]

@@ -1,16 +1,61 @@
 //! Rust values to Vt values.
 //!
-//! Arrays travel as one bytes object viewed by numpy and handed to
-//! `Vt.*Array.FromNumpy`: one memcpy, no Python object per element (FACTS.md measured
-//! 120x between that and a list of Gf values). glam's layouts match Vt's: Vec3 is three
-//! f32, Quat is (i, j, k, real) like numpy views of Gf.Quatf, and a column-major DMat4
-//! has the same 16 doubles as GfMatrix4d's row-major, row-vector matrix.
+//! Numeric arrays never become one Python object per element (FACTS.md measured 120x between
+//! that and a buffer). The fast way ([`ArrayFill::InPlace`]) constructs the Vt array at its
+//! size and copies the Rust bytes straight into its storage: one memcpy. `FromNumpy`, the
+//! usual route, converts element by element and costs about 9x more for 10,000 points
+//! (88 vs 10 us); it remains the fallback for a pxr build where the probe fails.
+//! glam's layouts match Vt's: Vec3 is three f32, Quat is (i, j, k, real) like Gf.Quatf's
+//! storage, and a column-major DMat4 has the same 16 doubles as GfMatrix4d's row-major,
+//! row-vector matrix.
 
 use crate::error::{Context, PxrError};
 use crate::python::Pxr;
 use glam::{DMat4, Quat, Vec2, Vec3};
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList};
+
+/// How numeric arrays are handed to Vt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArrayFill {
+    /// Construct the Vt array at its size, then memcpy the bytes into its storage.
+    InPlace,
+    /// numpy view of a bytes copy, then `Vt.*Array.FromNumpy`.
+    FromNumpy,
+}
+
+impl ArrayFill {
+    /// The variable that forces the fallback (`numpy`), for comparisons and bisecting.
+    pub const ENV: &'static str = "FATIGUE_USD_ARRAY_FILL";
+
+    /// InPlace when a probe array filled that way reads back right through pxr itself,
+    /// FromNumpy otherwise (or when FATIGUE_USD_ARRAY_FILL=numpy).
+    pub fn probe(pxr: &Pxr<'_>) -> ArrayFill {
+        if std::env::var(Self::ENV).is_ok_and(|v| v == "numpy") {
+            return ArrayFill::FromNumpy;
+        }
+        let expected = [Vec3::new(1.5, -2.0, 3.25), Vec3::new(-0.125, 7.0, 1e-3)];
+        let reads_back = filled_in_place(pxr, "Vec3fArray", bytemuck::cast_slice(&expected), 2)
+            .and_then(|array| {
+                (0..expected.len())
+                    .map(|i| {
+                        let v = array.get_item(i)?;
+                        Ok(Vec3::new(
+                            v.get_item(0)?.extract()?,
+                            v.get_item(1)?.extract()?,
+                            v.get_item(2)?.extract()?,
+                        ))
+                    })
+                    .collect::<PyResult<Vec<Vec3>>>()
+                    .context(|| "reading the probe array".to_string())
+            });
+        match reads_back {
+            Ok(values) if values == expected => ArrayFill::InPlace,
+            _ => ArrayFill::FromNumpy,
+        }
+    }
+}
 
 /// A value for an attribute default or time sample, borrowed from Rust memory.
 #[derive(Debug, Clone, Copy)]
@@ -162,8 +207,73 @@ impl Value<'_> {
     }
 }
 
-/// bytes -> numpy view -> Vt array (the single copy is Vt's own).
+/// A Vt array of `shape[0]` elements holding `bytes` (`dtype` elements in `shape`).
 fn vt_array<'py>(
+    pxr: &Pxr<'py>,
+    vt_type: &str,
+    bytes: &[u8],
+    dtype: &str,
+    shape: &[usize],
+) -> Result<Bound<'py, PyAny>, PxrError> {
+    match pxr.array_fill {
+        ArrayFill::InPlace => filled_in_place(pxr, vt_type, bytes, shape[0]),
+        ArrayFill::FromNumpy => from_numpy(pxr, vt_type, bytes, dtype, shape),
+    }
+}
+
+/// A new `Vt.<vt_type>(len)` with `bytes` copied into its storage.
+///
+/// Vt exports its storage through the buffer protocol read-only, because arrays share
+/// storage copy-on-write. An array constructed here shares it with nobody but the numpy
+/// view we take of it, and nothing reads it before we return, so filling it is safe. The
+/// size is checked against the view's before the copy.
+fn filled_in_place<'py>(
+    pxr: &Pxr<'py>,
+    vt_type: &str,
+    bytes: &[u8],
+    len: usize,
+) -> Result<Bound<'py, PyAny>, PxrError> {
+    let py = pxr.py;
+    let ctx = || format!("building Vt.{vt_type} of {len} elements");
+    let array = pxr
+        .vt
+        .getattr(vt_type)
+        .and_then(|t| t.call1((len,)))
+        .context(ctx)?;
+    let view = pxr
+        .np
+        .getattr(intern!(py, "asarray"))
+        .and_then(|f| f.call1((&array,)))
+        .context(ctx)?;
+    let nbytes: usize = view
+        .getattr(intern!(py, "nbytes"))
+        .and_then(|n| n.extract())
+        .context(ctx)?;
+    if nbytes != bytes.len() {
+        return Err(PxrError::Python {
+            context: ctx(),
+            message: format!("it holds {nbytes} bytes, not the {} given", bytes.len()),
+        });
+    }
+    if nbytes > 0 {
+        let address: usize = view
+            .getattr(intern!(py, "__array_interface__"))
+            .and_then(|i| i.get_item("data"))
+            .and_then(|d| d.get_item(0))
+            .and_then(|a| a.extract())
+            .context(ctx)?;
+        // SAFETY: `address` starts the `nbytes`-long storage of `array`, which was just
+        // allocated by Vt and is referenced only by `array` and `view`; `bytes` is a
+        // separate Rust allocation of the same length.
+        unsafe {
+            std::ptr::copy_nonoverlapping(bytes.as_ptr(), address as *mut u8, nbytes);
+        }
+    }
+    Ok(array)
+}
+
+/// bytes -> numpy view -> `Vt.*Array.FromNumpy` (which converts element by element).
+fn from_numpy<'py>(
     pxr: &Pxr<'py>,
     vt_type: &str,
     bytes: &[u8],

@@ -324,3 +324,49 @@ fn specs_metadata_references_and_relationships_land_as_authored() {
         assert!(text.contains(expected), "missing {expected:?} in:\n{text}");
     }
 }
+
+#[test]
+fn filling_vt_storage_in_place_equals_from_numpy_for_every_array_type() {
+    use fatigue_pxr::ArrayFill;
+    use glam::{DMat4, Vec2};
+    Python::initialize();
+    Python::attach(|py| {
+        let mut pxr = fatigue_pxr::Pxr::import(py).expect("pxr");
+        // usd-core's Vt exports its storage: the fast path must be the one in use.
+        assert_eq!(pxr.array_fill, ArrayFill::InPlace);
+        let points = points_at(3);
+        let quats = quats_at(5);
+        let floats: Vec<f32> = (0..1000).map(|i| i as f32 * -0.25).collect();
+        let ints: Vec<i32> = (0..1000).map(|i| i * 7 - 300).collect();
+        let uvs: Vec<Vec2> = (0..500).map(|i| Vec2::new(i as f32, 0.5)).collect();
+        let matrices = [
+            DMat4::from_translation(glam::DVec3::new(1.0, 2.0, 3.0)),
+            DMat4::from_rotation_y(0.3),
+        ];
+        let values = [
+            Value::Vec3fArray(&points),
+            Value::Half3Array(&points[..256]),
+            Value::QuatfArray(&quats),
+            Value::FloatArray(&floats),
+            Value::IntArray(&ints),
+            Value::Vec2fArray(&uvs),
+            Value::Matrix4dArray(&matrices),
+            Value::Vec3fArray(&[]),
+        ];
+        for value in values {
+            pxr.array_fill = ArrayFill::InPlace;
+            let in_place = value.to_python(&pxr).expect("in place");
+            pxr.array_fill = ArrayFill::FromNumpy;
+            let converted = value.to_python(&pxr).expect("from numpy");
+            assert_eq!(
+                in_place.get_type().name().unwrap().to_string(),
+                converted.get_type().name().unwrap().to_string()
+            );
+            assert!(
+                in_place.eq(&converted).unwrap(),
+                "{} differs between the two fills",
+                value.default_type_name()
+            );
+        }
+    });
+}
