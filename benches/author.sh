@@ -5,7 +5,8 @@
 # take's chest time samples alone (the same arrays, read back from our chest layers and
 # prebuilt as numpy before its clock starts), into .usdc.
 # Prints both sides (median of the runs, which alternate between the sides), where our time
-# goes layer by layer (wall and CPU), the ratio and the goal (<= 2x).
+# goes layer by layer (wall and CPU), the ratio and the goal (<= 2x). Also, for comparison, a
+# tighter floor: the same script filling each Vt array by one memcpy, as our bridge does.
 #
 #   benches/author.sh [--seconds 120] [--fps 30] [--vertices 10000] [--chunk-frames N] [--runs 3] [--keep]
 set -euo pipefail
@@ -38,5 +39,7 @@ for run in $(seq 1 "$runs"); do
     [ "${#chest[@]}" = 1 ] && [ "$run" = "$runs" ] && compare=(--compare-with "${chest[0]}")
     sync
     "$python" benches/peers/sdf_points.py --from-layer "${chest[@]}" --out "$work/sdf_chest.usdc" "${compare[@]}" >>"$work/peer.jsonl"
+    rm -f "$work/sdf_chest.usdc"; sync
+    "$python" benches/peers/sdf_points.py --fill memcpy --from-layer "${chest[@]}" --out "$work/sdf_chest.usdc" >>"$work/peer_memcpy.jsonl"
 done
-"$python" benches/lib/report.py author "$work/ours.jsonl" "$work/peer.jsonl"
+"$python" benches/lib/report.py author "$work/ours.jsonl" "$work/peer.jsonl" "$work/peer_memcpy.jsonl"

@@ -50,7 +50,7 @@ def bridge(path):
         print(f"same data on both sides (first/middle/last sample compared bitwise): {same[-1]}")
 
 
-def author(ours_path, peer_path):
+def author(ours_path, peer_path, memcpy_path=None):
     ours_runs, peer_runs = load(ours_path), load(peer_path)
     med = lambda rows, key: statistics.median(r[key] for r in rows)
     ours = ours_runs[-1]
@@ -80,6 +80,11 @@ def author(ours_path, peer_path):
     runs = ", ".join(f"{o['total_s'] / p['total_s']:.2f}x" for o, p in zip(ours_runs, peer_runs))
     print(f"ratio (whole take / chest floor): {ratio:.2f}x wall, {cpu_ratio:.2f}x cpu (run by run, wall: {runs})")
     print(f"goal: <= {AUTHOR_GOAL}x -> {verdict(ratio, AUTHOR_GOAL)}")
+    if memcpy_path:
+        tight = load(memcpy_path)
+        print(f"for comparison, the floor with memcpy-filled Vt arrays (as our bridge fills them): "
+              f"{med(tight, 'total_s'):.2f} s wall, {med(tight, 'cpu_s'):.2f} s cpu -> "
+              f"{total / med(tight, 'total_s'):.2f}x wall, {cpu / med(tight, 'cpu_s'):.2f}x cpu")
     same = [r["same_data"] for r in peer_runs if "same_data" in r]
     if same:
         print(f"peer's samples vs our chest.usdc (first/middle/last compared bitwise): {same[-1]}")
@@ -136,8 +141,8 @@ def scale(paths):
 def main():
     if len(sys.argv) >= 3 and sys.argv[1] == "bridge":
         bridge(sys.argv[2])
-    elif len(sys.argv) == 4 and sys.argv[1] == "author":
-        author(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) in (4, 5) and sys.argv[1] == "author":
+        author(*sys.argv[2:])
     elif len(sys.argv) >= 3 and sys.argv[1] == "scale":
         scale(sys.argv[2:])
     else:

@@ -9,8 +9,11 @@ Two sources of arrays, both prebuilt as numpy float32 (N, 3) arrays before the c
                              (the author benchmark: the very chest samples our run wrote;
                              several layers, e.g. value-clip chunks, merge into one)
 
-Timed: Sdf.Layer.CreateNew, the prim and attribute specs, one Vt.Vec3fArray.FromNumpy +
-layer.SetTimeSample per sample ("author"), then layer.Save() ("save"); wall and CPU time.
+Timed: Sdf.Layer.CreateNew, the prim and attribute specs, one Vt array + layer.SetTimeSample
+per sample ("author"), then layer.Save() ("save"); wall and CPU time. The Vt array is made
+  --fill numpy    by Vt.Vec3fArray.FromNumpy (the default: the plain script, the issue's floor)
+  --fill memcpy   by Vt.Vec3fArray(n) and one memmove into its storage, as our bridge does
+                  (a tighter floor, printed for comparison)
 Prints one JSON line.
 """
 import argparse
@@ -70,7 +73,20 @@ def cpu_seconds():
     return usage.ru_utime + usage.ru_stime
 
 
-def write(out, samples, prim_types):
+def from_numpy(array):
+    return Vt.Vec3fArray.FromNumpy(array)
+
+
+def by_memcpy(array):
+    import ctypes
+
+    vt_array = Vt.Vec3fArray(len(array))
+    storage = np.asarray(vt_array)
+    ctypes.memmove(storage.__array_interface__["data"][0], array.ctypes.data, array.nbytes)
+    return vt_array
+
+
+def write(out, samples, prim_types, make_array=from_numpy):
     cpu_before = cpu_seconds()
     started = time.perf_counter()
     layer = Sdf.Layer.CreateNew(out)
@@ -85,7 +101,7 @@ def write(out, samples, prim_types):
         prim = layer.GetPrimAtPath(attr_path.GetPrimPath())
         Sdf.AttributeSpec(prim, attr_path.name, Sdf.ValueTypeNames.Point3fArray)
         for t, array in series:
-            layer.SetTimeSample(attr_path, t, Vt.Vec3fArray.FromNumpy(array))
+            layer.SetTimeSample(attr_path, t, make_array(array))
     authored = time.perf_counter()
     if not layer.Save():
         sys.exit(f"sdf_points.py: {out}: save failed")
@@ -113,6 +129,7 @@ def main():
     ap.add_argument("--points", type=int, default=10000)
     ap.add_argument("--from-layer", nargs="+", help="copy the point3f[] samples of these layers instead")
     ap.add_argument("--compare-with", help="after the timed part, check samples against this layer")
+    ap.add_argument("--fill", choices=["numpy", "memcpy"], default="numpy", help="how each Vt array is made (see above)")
     args = ap.parse_args()
 
     prebuild = time.perf_counter()
@@ -124,10 +141,12 @@ def main():
         samples, prim_types = synthetic_samples(args.frames, args.points)
     prebuild_s = time.perf_counter() - prebuild
 
-    author_s, save_s, cpu_s = write(args.out, samples, prim_types)
+    make_array = by_memcpy if args.fill == "memcpy" else from_numpy
+    author_s, save_s, cpu_s = write(args.out, samples, prim_types, make_array)
     first = next(iter(samples.values()))
     report = {
-        "side": "plain Python Sdf (usd-core)",
+        "side": "plain Python Sdf (usd-core)" + (", memcpy fill" if args.fill == "memcpy" else ""),
+        "fill": args.fill,
         "frames": len(first),
         "points": int(first[0][1].shape[0]),
         "attributes": len(samples),

@@ -343,6 +343,21 @@ impl Anatomy {
     /// As [`Anatomy::deform`], writing the points into organs cloned from `self.organs`
     /// (no allocation per frame).
     pub fn deform_into(&self, lung_volume_l: f32, heart_volume_ml: f32, out: &mut [OrganMesh]) {
+        for (index, organ) in out.iter_mut().enumerate().take(self.organs.len()) {
+            self.deform_organ(index, lung_volume_l, heart_volume_ml, &mut organ.points);
+        }
+    }
+
+    /// The points of organ `index` (into `self.organs`) at these volumes, written to `out`
+    /// (as many as both hold): what [`Anatomy::deform`] gives that organ, without touching
+    /// the others.
+    pub fn deform_organ(
+        &self,
+        index: usize,
+        lung_volume_l: f32,
+        heart_volume_ml: f32,
+        out: &mut [Vec3],
+    ) {
         let lung_ratio =
             (lung_volume_l.max(1e-3) / self.options.rest_lung_volume_l.max(1e-3)) as f64;
         let rib_share = self.options.rib_fraction.clamp(0.0, 1.0) as f64;
@@ -356,28 +371,29 @@ impl Anatomy {
             let (l, u, f) = (d.dot(self.left), d.dot(self.up), d.dot(self.forward));
             anchor + self.left * (l * h) + self.up * (u * v) + self.forward * (f * h)
         };
-        for (index, (rest, organ)) in self.organs.iter().zip(out.iter_mut()).enumerate() {
-            let n = rest.points.len().min(organ.points.len());
-            let (source, target) = (&rest.points[..n], &mut organ.points[..n]);
-            match index {
-                LUNG_LEFT | LUNG_RIGHT => {
-                    let apex = self.lung_apex[index];
-                    for (t, s) in target.iter_mut().zip(source) {
-                        *t = stretch(*s, apex, horizontal, vertical);
-                    }
+        let Some(rest) = self.organs.get(index) else {
+            return;
+        };
+        let n = rest.points.len().min(out.len());
+        let (source, target) = (&rest.points[..n], &mut out[..n]);
+        match index {
+            LUNG_LEFT | LUNG_RIGHT => {
+                let apex = self.lung_apex[index];
+                for (t, s) in target.iter_mut().zip(source) {
+                    *t = stretch(*s, apex, horizontal, vertical);
                 }
-                HEART => {
-                    for (t, s) in target.iter_mut().zip(source) {
-                        *t = self.heart_centre + (*s - self.heart_centre) * heart_scale;
-                    }
-                }
-                RIB_CAGE => {
-                    for (t, s) in target.iter_mut().zip(source) {
-                        *t = stretch(*s, self.thorax_axis, horizontal, 1.0);
-                    }
-                }
-                _ => target.copy_from_slice(source),
             }
+            HEART => {
+                for (t, s) in target.iter_mut().zip(source) {
+                    *t = self.heart_centre + (*s - self.heart_centre) * heart_scale;
+                }
+            }
+            RIB_CAGE => {
+                for (t, s) in target.iter_mut().zip(source) {
+                    *t = stretch(*s, self.thorax_axis, horizontal, 1.0);
+                }
+            }
+            _ => target.copy_from_slice(source),
         }
     }
 

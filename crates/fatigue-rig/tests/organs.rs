@@ -206,3 +206,19 @@ fn mismatched_regions_are_an_error_naming_the_mesh() {
     )
     .is_err());
 }
+
+#[test]
+fn one_organ_deformed_alone_equals_that_organ_of_the_whole_anatomy() {
+    let character = build(&CharacterOptions::default());
+    let anatomy = anatomy_of(&character);
+    for (lung_l, heart_ml) in [(2.2f32, 150.0f32), (4.7, 320.0)] {
+        let whole = anatomy.deform(lung_l, heart_ml);
+        for (index, organ) in whole.iter().enumerate() {
+            let mut alone = vec![glam::Vec3::ZERO; organ.points.len()];
+            anatomy.deform_organ(index, lung_l, heart_ml, &mut alone);
+            assert_eq!(alone, organ.points, "organ {index} ({})", organ.name);
+        }
+        // Something moved, so the comparison above compares deformed points.
+        assert_ne!(whole[0].points, anatomy.organs[0].points);
+    }
+}

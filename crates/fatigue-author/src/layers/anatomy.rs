@@ -240,15 +240,12 @@ pub fn organs_of<'a>(
     anatomy: &'a fatigue_rig::organs::Anatomy,
     params: &'a FrameParams,
 ) -> Vec<Organ<'a>> {
-    // One deformation a frame serves every animated organ of that frame.
-    let cache = std::sync::Arc::new(FrameCache::default());
     anatomy
         .organs
         .iter()
         .enumerate()
         .map(|(k, organ)| {
             let animated = organ.name.starts_with("lung") || organ.name == "heart";
-            let cache = cache.clone();
             Organ {
                 name: organ_prim_name(&organ.name),
                 face_vertex_counts: organ.face_vertex_counts.clone(),
@@ -257,49 +254,17 @@ pub fn organs_of<'a>(
                 rest_points: organ.points.clone(),
                 animated: animated.then(|| {
                     Box::new(move |f: usize, out: &mut [Vec3]| {
-                        let organs = cache.get(f, || {
-                            anatomy.deform(params.lung_volume_l[f], params.heart_volume_ml[f])
-                        });
-                        out.copy_from_slice(&organs[k].points);
+                        anatomy.deform_organ(
+                            k,
+                            params.lung_volume_l[f],
+                            params.heart_volume_ml[f],
+                            out,
+                        );
                     }) as FramePoints<'a>
                 }),
             }
         })
         .collect()
-}
-
-/// Deformed organs of recent frames. Frames are authored in order, a batch at a time, each
-/// organ track in turn: keeping the last few hundred frames covers a batch for all tracks.
-#[derive(Default)]
-struct FrameCache {
-    frames: std::sync::Mutex<
-        std::collections::BTreeMap<usize, std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>>>,
-    >,
-}
-
-impl FrameCache {
-    const KEEP: usize = 256;
-
-    fn get(
-        &self,
-        frame: usize,
-        make: impl FnOnce() -> Vec<fatigue_rig::organs::OrganMesh>,
-    ) -> std::sync::Arc<Vec<fatigue_rig::organs::OrganMesh>> {
-        if let Some(hit) = self
-            .frames
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&frame)
-        {
-            return hit.clone();
-        }
-        let made = std::sync::Arc::new(make());
-        let mut frames = self.frames.lock().unwrap_or_else(|e| e.into_inner());
-        frames.insert(frame, made.clone());
-        let newest = *frames.keys().next_back().unwrap_or(&frame);
-        frames.retain(|&f, _| f + Self::KEEP >= newest);
-        made
-    }
 }
 
 /// "lung_left" -> "LungLeft" (prim names in the USD naming style).
