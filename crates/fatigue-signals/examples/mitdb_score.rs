@@ -39,15 +39,11 @@ fn main() {
             .map(|a| a.sample as f64 / lead.rate_hz)
             .collect();
         let started = std::time::Instant::now();
-        let cleaned = ekg::clean(&lead.samples, lead.rate_hz, &ProcessOptions::default());
-        let found = ekg::peaks(&cleaned, lead.rate_hz);
-        let series = ekg::rate(&found, lead.rate_hz);
+        let (cleaned, rate) = ekg::clean(&lead.samples, lead.rate_hz, &ProcessOptions::default());
+        let found = ekg::peaks(&cleaned, rate);
+        let series = ekg::rate(&found, rate);
         let elapsed = started.elapsed();
-        let detected: Vec<f64> = series
-            .peaks
-            .iter()
-            .map(|&p| p as f64 / lead.rate_hz)
-            .collect();
+        let detected: Vec<f64> = series.peaks.iter().map(|&p| p as f64 / rate).collect();
         let score = fatigue_signals::score::match_beats(&reference, &detected, 0.15);
         let pass = score.sensitivity() >= 0.997 && score.positive_predictivity() >= 0.997;
         failed |= !pass;

@@ -8,13 +8,28 @@
 //! spectrogram ([`crate::spectral_rate`]): extra peaks dropped, missed ones searched for.
 
 use crate::features::BvpFeatures;
-use crate::filters::{self, bandpass, moving_average, sosfiltfilt};
+use crate::filters::{self, bandpass, decimate, moving_average, sosfiltfilt};
 use crate::spectral_rate::{self, Motion};
 
-/// Zero-phase 0.5-8 Hz band-pass (Butterworth, order 2 each side): keeps the pulse and its
-/// dicrotic notch, drops drift and sensor noise.
-pub fn clean(signal: &[f64], rate_hz: f64) -> Vec<f64> {
-    sosfiltfilt(&bandpass(2, 0.5, 8.0, rate_hz), signal)
+/// Highest working rate: 16x the top of the pulse band. Faster recordings (2048 Hz encoders)
+/// are decimated by an integer factor first; wrist devices (E4: 64 Hz) are used as they come.
+pub const WORK_RATE_HZ: f64 = 128.0;
+
+/// Decimation to at most [`WORK_RATE_HZ`], then a zero-phase 0.5-8 Hz band-pass (Butterworth,
+/// order 2 each side): keeps the pulse and its dicrotic notch, drops drift and sensor noise.
+/// Returns the signal and its rate.
+pub fn clean(signal: &[f64], rate_hz: f64) -> (Vec<f64>, f64) {
+    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    if factor > 1 {
+        let rate = rate_hz / factor as f64;
+        let reduced = decimate(signal, factor, rate_hz);
+        (sosfiltfilt(&bandpass(2, 0.5, 8.0, rate), &reduced), rate)
+    } else {
+        (
+            sosfiltfilt(&bandpass(2, 0.5, 8.0, rate_hz), signal),
+            rate_hz,
+        )
+    }
 }
 
 /// Systolic peak indices, ascending.
@@ -155,7 +170,7 @@ pub fn process_with_motion(
     start_s: f64,
     motion: &[Motion],
 ) -> BvpFeatures {
-    let cleaned = clean(samples, rate_hz);
+    let (cleaned, rate_hz) = clean(samples, rate_hz);
     let track_bpm = spectral_rate::track(&cleaned, rate_hz, motion);
     let peak_idx = follow_track(&cleaned, &peaks(&cleaned, rate_hz), rate_hz, &track_bpm);
     let onset_idx = onsets(&cleaned, &peak_idx, rate_hz);
@@ -180,7 +195,13 @@ mod tests {
 
     #[test]
     fn finds_pulses_of_a_synthetic_pleth() {
-        let rate = 64.0;
+        // A wrist device's 64 Hz as it comes, and an encoder's 2048 Hz conditioned at 128 Hz.
+        for rate in [64.0, 2048.0] {
+            pleth_at(rate);
+        }
+    }
+
+    fn pleth_at(rate: f64) {
         let hr = 72.0;
         let n = (rate * 60.0) as usize;
         // Skewed pulse: fast upstroke, slow decay, plus drift.

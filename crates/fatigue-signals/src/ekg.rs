@@ -1,7 +1,8 @@
 //! Electrocardiogram: clean, peaks, rate, process (named as NeuroKit2 names them).
 //!
-//! - `clean`: zero-phase Butterworth band-pass (default 0.5-40 Hz, 4th order each side, applied
-//!   forward and backward) and mains removal by sinusoid subtraction (no notch ringing).
+//! - `clean`: decimation to at most 500 Hz, zero-phase Butterworth band-pass (default 0.5-40 Hz,
+//!   4th order each side, applied forward and backward) and mains removal by sinusoid
+//!   subtraction (no notch ringing).
 //! - `peaks`: a Pan-Tompkins style detector (Pan and Tompkins 1985, IEEE TBME 32(3)) on a
 //!   5-15 Hz band with squared slope and a 150 ms integration window, adaptive signal and noise
 //!   levels, a 200 ms refractory period, T-wave rejection and search-back; then each beat is moved
@@ -9,11 +10,26 @@
 //! - `rate`: intervals and heart rate per beat (IBI_ms = 1000 * RR samples / fs, HR = 60000 / IBI,
 //!   MODEL.md "Heart"), with extra beats removed and missed beats flagged.
 
-use crate::filters::{self, bandpass, moving_average, sosfiltfilt};
+use crate::filters::{self, bandpass, decimate, moving_average, sosfiltfilt};
 use crate::options::{Mains, ProcessOptions};
 
-/// Band-pass and mains removal.
-pub fn clean(signal: &[f64], rate_hz: f64, options: &ProcessOptions) -> Vec<f64> {
+/// Highest working rate: the sampling the AHA recommends for diagnostic ECG (Kligfield et al.
+/// 2007, Circulation 115(10)), far above the 40 Hz band, and R peaks timed to 2 ms. Faster
+/// recordings (2048 Hz encoders) are decimated by an integer factor first, which cuts the
+/// memory and time of everything after in proportion.
+pub const WORK_RATE_HZ: f64 = 500.0;
+
+/// Decimation to at most [`WORK_RATE_HZ`], band-pass and mains removal. Returns the signal
+/// and its rate.
+pub fn clean(signal: &[f64], rate_hz: f64, options: &ProcessOptions) -> (Vec<f64>, f64) {
+    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let reduced;
+    let (signal, rate_hz) = if factor > 1 {
+        reduced = decimate(signal, factor, rate_hz);
+        (reduced.as_slice(), rate_hz / factor as f64)
+    } else {
+        (signal, rate_hz)
+    };
     let (low, high) = options.ekg_band_hz;
     let mut out = sosfiltfilt(&bandpass(options.ekg_order, low, high, rate_hz), signal);
     let mains: &[f64] = match options.mains {
@@ -24,7 +40,7 @@ pub fn clean(signal: &[f64], rate_hz: f64, options: &ProcessOptions) -> Vec<f64>
     for &f in mains {
         out = filters::remove_mains(&out, rate_hz, f);
     }
-    out
+    (out, rate_hz)
 }
 
 /// The Pan-Tompkins detection signal: squared slope of a 5-15 Hz band, integrated over 150 ms.
@@ -486,16 +502,22 @@ mod tests {
 
     #[test]
     fn finds_every_beat_in_both_polarities_within_10_ms() {
-        for inverted in [false, true] {
-            let rate = 500.0;
-            let (x, truth) = synthetic_ekg(rate, 30.0, inverted);
-            let cleaned = clean(&x, rate, &ProcessOptions::default());
+        // 2048 Hz (an encoder's rate) is conditioned at 512 Hz: same beats, same timing.
+        for (inverted, recorded_rate) in [(false, 500.0), (true, 500.0), (false, 2048.0)] {
+            let (x, truth) = synthetic_ekg(recorded_rate, 30.0, inverted);
+            let (cleaned, rate) = clean(&x, recorded_rate, &ProcessOptions::default());
+            assert_eq!(rate, if recorded_rate > 1000.0 { 512.0 } else { 500.0 });
+            assert_eq!(
+                cleaned.len(),
+                (x.len() as f64 * rate / recorded_rate).ceil() as usize
+            );
             let found = peaks(&cleaned, rate);
             assert_eq!(found.len(), truth.len(), "inverted={inverted}");
             for (f, t) in found.iter().zip(&truth) {
+                let (found_s, true_s) = (*f as f64 / rate, *t as f64 / recorded_rate);
                 assert!(
-                    (*f as f64 - *t as f64).abs() <= 5.0,
-                    "inverted={inverted}: {f} vs {t}"
+                    (found_s - true_s).abs() <= 0.010,
+                    "inverted={inverted}, {recorded_rate} Hz: {found_s} vs {true_s}"
                 );
             }
             let series = rate_series_check(&found, rate);

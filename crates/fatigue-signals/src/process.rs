@@ -210,8 +210,7 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
 }
 
 fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) -> EkgFeatures {
-    let rate = channel.rate_hz;
-    let cleaned = ekg::clean(samples, rate, options);
+    let (cleaned, rate) = ekg::clean(samples, channel.rate_hz, options);
     let found = ekg::peaks(&cleaned, rate);
     let series = ekg::rate(&found, rate);
     let amplitudes = ekg::qrs_amplitudes(&cleaned, &series.peaks, rate);
@@ -224,7 +223,11 @@ fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) ->
         .collect();
     EkgFeatures {
         channel: channel.name.clone(),
-        r_peaks_s: series.peaks.iter().map(|&p| channel.time_of(p)).collect(),
+        r_peaks_s: series
+            .peaks
+            .iter()
+            .map(|&p| channel.start_s + p as f64 / rate)
+            .collect(),
         qrs_amplitude_uv: amplitudes,
         beat_ok: series.ok,
         ibi_ms: series.ibi_ms,

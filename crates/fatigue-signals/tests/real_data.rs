@@ -72,8 +72,8 @@ fn mitdb_detector_alone_matches_process() {
     let Some(dir) = data_dir() else { return };
     let capture = read_capture(&dir.join("ecg/mitdb/100.hea"), &ReadOptions::default()).unwrap();
     let lead = capture.channel(Role::Ekg).unwrap();
-    let cleaned = ekg::clean(&lead.samples, lead.rate_hz, &ProcessOptions::default());
-    let series = ekg::rate(&ekg::peaks(&cleaned, lead.rate_hz), lead.rate_hz);
+    let (cleaned, rate) = ekg::clean(&lead.samples, lead.rate_hz, &ProcessOptions::default());
+    let series = ekg::rate(&ekg::peaks(&cleaned, rate), rate);
     let features = fatigue_signals::process(&capture, &ProcessOptions::default()).unwrap();
     assert_eq!(series.peaks.len(), features.ekg.unwrap().r_peaks_s.len());
 }
