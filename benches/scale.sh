@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Scale (issue 9, benchmark 3): author time and peak RSS of takes of growing length at
 # 30 fps on the 10,000-vertex procedural character, one process per take (so each peak
-# RSS is that take's own). Prints time per frame and peak RSS per take, and whether the
-# time grows linearly (per-frame times within 1.25x) and memory stays flat (peaks within
-# 1.25x; issue 9 wants a 60-minute take under 1 GB).
+# RSS is that take's own). Prints time per frame (author run, and author run plus the
+# write-back of its files to disk) and peak RSS per take, and whether the time grows
+# linearly (per-frame times within 1.25x) and memory stays flat (peaks within 1.25x; issue 9
+# wants a 60-minute take under 1 GB).
 #
 #   benches/scale.sh [--minutes "1 10"] [--fps 30] [--vertices 10000] [--chunk-frames N] [--keep]
 #
@@ -34,7 +35,13 @@ for m in $minutes; do
     echo "a $m minute take: $gib GiB of chest points (in RAM until saved only with --chunk-frames 0)" >&2
     echo "authoring a $m minute take..." >&2
     out="$work/take-$m"
+    sync  # start with nothing of the previous take left to write back
     "$bench" author --seconds "$(awk -v m="$m" 'BEGIN { print m * 60 }')" --fps "$fps" --vertices "$vertices" "${chunk[@]}" --out "$out" >"$out.json"
+    # The author run returns once its files are in the page cache; a short take stays there,
+    # a long one waits on the disk as it goes. Time the rest of the write-back too, so every
+    # take is measured to the same point: its files on disk.
+    flush_started="$(date +%s.%N)"; sync; flush_ended="$(date +%s.%N)"
+    "$python" -c 'import json, sys; d = json.load(open(sys.argv[1])); d["flush_s"] = float(sys.argv[3]) - float(sys.argv[2]); json.dump(d, open(sys.argv[1], "w"))' "$out.json" "$flush_started" "$flush_ended"
     rm -rf "$out"  # the next take must not share the disk cache or the space
     takes+=("$out.json")
 done

@@ -93,11 +93,17 @@ def author(ours_path, peer_path, memcpy_path=None):
 def scale(paths):
     takes = sorted((load(p)[-1] for p in paths), key=lambda t: t["frames"])
     print(f"\nscale: author time and peak RSS per take ({takes[0]['vertices']} vertices, {takes[0]['fps']:g} fps)")
-    print(f"{'take':>8}{'frames':>9}{'author s':>10}{'ms/frame':>10}{'cpu ms/frame':>14}{'peak RSS MiB':>14}{'< 1 GB':>8}")
+    flushed = all("flush_s" in t for t in takes)
+    for t in takes:
+        t["to_disk_ms"] = 1000.0 * (t["total_s"] + t.get("flush_s", 0.0)) / t["frames"]
+    print(f"{'take':>8}{'frames':>9}{'author s':>10}{'ms/frame':>10}{'cpu ms/frame':>14}"
+          + (f"{'flush s':>9}{'to disk ms/frame':>18}" if flushed else "")
+          + f"{'peak RSS MiB':>14}{'< 1 GB':>8}")
     for t in takes:
         print(f"{t['seconds'] / 60:6g} m{t['frames']:9}{t['total_s']:10.1f}{t['per_frame_ms']:10.2f}"
               f"{1000.0 * t['cpu_s'] / t['frames']:14.2f}"
-              f"{t['peak_rss_mib']:14.0f}{'yes' if t['peak_rss_mib'] < RSS_LIMIT_MIB else 'no':>8}")
+              + (f"{t['flush_s']:9.1f}{t['to_disk_ms']:18.2f}" if flushed else "")
+              + f"{t['peak_rss_mib']:14.0f}{'yes' if t['peak_rss_mib'] < RSS_LIMIT_MIB else 'no':>8}")
     print("per layer, ms per frame (where growth comes from):")
     names = [row["layer"] for row in takes[-1]["layers"]]
     print(f"  {'layer':15}" + "".join(f"{t['seconds'] / 60:9g} m" for t in takes))
@@ -130,6 +136,16 @@ def scale(paths):
     frames_ratio = longest["frames"] / shortest["frames"]
     print(f"{frames_ratio:.0f}x the frames: per-frame time x{time_ratio:.2f} (cpu x{cpu_ratio:.2f}) "
           f"-> {'linear' if time_ratio <= LINEAR_TOLERANCE else 'NOT linear'} (tolerance x{LINEAR_TOLERANCE})")
+    if flushed:
+        disk_ratio = longest["to_disk_ms"] / shortest["to_disk_ms"]
+        print(f"{frames_ratio:.0f}x the frames: per-frame time to disk (author + write-back) x{disk_ratio:.2f} "
+              f"-> {'linear' if disk_ratio <= LINEAR_TOLERANCE else 'NOT linear'} (tolerance x{LINEAR_TOLERANCE})")
+    inputs = [t.get("peak_rss_before_author_mib") for t in takes]
+    if all(i is not None for i in inputs):
+        own = [t["peak_rss_mib"] - i for t, i in zip(takes, inputs)]
+        print("peak RSS above the inputs the request holds (MiB): "
+              + ", ".join(f"{t['seconds'] / 60:g} m {o:.0f}" for t, o in zip(takes, own))
+              + f" -> x{own[-1] / max(own[0], 1.0):.2f}")
     # Fixed costs (reading the base, fitting the models) shrink per frame as takes grow, so
     # also show the marginal cost of the extra frames against the shortest take's average.
     marginal_ms = 1000.0 * (longest["total_s"] - shortest["total_s"]) / max(longest["frames"] - shortest["frames"], 1)

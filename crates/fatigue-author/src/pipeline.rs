@@ -648,24 +648,23 @@ fn author_with(
     }
 
     // motion: the one SkelAnimation.
-    if let (Some(skel_root), Some(animation)) = (&skel_root, &animation) {
-        let mut animation = animation.clone();
+    if let (Some(skel_root), Some(mut animation)) = (&skel_root, animation) {
         truncate_animation(&mut animation, frame_count);
         let progress = progress_bar(
             request.show_progress,
             animation.frame_count() as u64,
             "motion",
         );
-        if writes_layers {
-            motion::write(
-                pxr,
-                &staged.path("motion.usdc"),
-                &basics,
-                skel_root,
-                &animation,
-                &progress,
-            )?;
-        }
+        motion::write(
+            pxr,
+            &mut staged,
+            "motion.usdc",
+            &basics,
+            skel_root,
+            &animation,
+            &plan,
+            &progress,
+        )?;
         progress.finish_and_clear();
         sublayers.push("motion.usdc".into());
     }

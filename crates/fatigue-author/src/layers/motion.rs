@@ -1,16 +1,18 @@
 //! motion.usdc: the character's one SkelAnimation, bound on the SkelRoot.
 //!
-//! A skeleton plays one SkelAnimation (FACTS.md, Blender): joint motion lives here and
+//! A skeleton plays one SkelAnimation (FACTS.md, Blender): joint motion lives here (its
+//! samples in value clips on long takes, like the heavy layers: crate::clips) and
 //! the blend-shape channels (face, optional chest shapes) are authored on the same prim
 //! by their own layers. Translations, rotations and scales are always all authored with
 //! the length of `joints` — Hydra 2 drops the geometry otherwise (OpenUSD issue 3873).
 
 use super::ShotBasics;
+use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
 use fatigue_motion::SkelAnimation;
 use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
 use glam::{Quat, Vec3};
 use indicatif::ProgressBar;
-use std::path::Path;
 
 /// Where the animation prim goes for a SkelRoot.
 pub fn animation_path(skel_root: &str) -> String {
@@ -39,74 +41,77 @@ pub fn rest_pose(skeleton: &fatigue_rig::Skeleton) -> SkelAnimation {
     }
 }
 
+/// The motion layer: the SkelAnimation, its joint samples in value clips when the take is
+/// chunked (they grow with the take like the heavy layers: about 1 KB a frame per 30
+/// joints, 130 MB an hour).
+#[allow(clippy::too_many_arguments)]
 pub fn write(
     pxr: &Pxr<'_>,
-    path: &Path,
+    staged: &mut StagedOutput,
+    file: &str,
     basics: &ShotBasics,
     skel_root: &str,
     animation: &SkelAnimation,
-    progress: &ProgressBar,
-) -> Result<(), PxrError> {
-    let layer = basics.create_layer(pxr, path, "motion")?;
-    author(pxr, &layer, skel_root, animation, progress)?;
-    layer.save()?;
-    Ok(())
-}
-
-pub fn author(
-    pxr: &Pxr<'_>,
-    layer: &Layer<'_>,
-    skel_root: &str,
-    animation: &SkelAnimation,
+    plan: &ClipPlan,
     progress: &ProgressBar,
 ) -> Result<(), PxrError> {
     let anim = animation_path(skel_root);
-    layer.prim(pxr, &anim, Specifier::Def, Some("SkelAnimation"))?;
-    let uniform = AttrOptions {
-        variability: Some(Variability::Uniform),
-        ..Default::default()
-    };
-    layer.attribute_with_default(
-        pxr,
-        &anim,
-        "joints",
-        "token[]",
-        &uniform,
-        Value::TokenArray(&animation.joints),
-    )?;
-    for (name, type_name) in [
-        ("translations", "float3[]"),
-        ("rotations", "quatf[]"),
-        ("scales", "half3[]"),
-    ] {
-        layer.attribute(pxr, &anim, name, type_name, &AttrOptions::default())?;
-    }
     let frames = animation.frame_count();
-    if frames == 1 {
-        // Static pose: defaults, no samples.
-        layer.set_default(
-            pxr,
-            &anim,
-            "translations",
-            Value::Vec3fArray(&animation.translations[0]),
-        )?;
-        layer.set_default(
-            pxr,
-            &anim,
-            "rotations",
-            Value::QuatfArray(&animation.rotations[0]),
-        )?;
-        layer.set_default(
-            pxr,
-            &anim,
-            "scales",
-            Value::Half3Array(&animation.scales[0]),
-        )?;
+    let static_pose = frames <= 1;
+    let plan = if static_pose {
+        // One pose: defaults in the layer itself, nothing to chunk.
+        ClipPlan {
+            chunk_frames: 0,
+            ..plan.clone()
+        }
     } else {
+        plan.clone()
+    };
+    let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
+        declare(pxr, layer, &anim, Specifier::Def)?;
+        layer.attribute_with_default(
+            pxr,
+            &anim,
+            "joints",
+            "token[]",
+            &AttrOptions {
+                variability: Some(Variability::Uniform),
+                ..Default::default()
+            },
+            Value::TokenArray(&animation.joints),
+        )?;
+        if static_pose {
+            layer.set_default(
+                pxr,
+                &anim,
+                "translations",
+                Value::Vec3fArray(&animation.translations[0]),
+            )?;
+            layer.set_default(
+                pxr,
+                &anim,
+                "rotations",
+                Value::QuatfArray(&animation.rotations[0]),
+            )?;
+            layer.set_default(
+                pxr,
+                &anim,
+                "scales",
+                Value::Half3Array(&animation.scales[0]),
+            )?;
+        }
+        bind(pxr, layer, skel_root, &anim)
+    };
+    let mut write_samples = |layer: &Layer<'_>, range: std::ops::Range<usize>| {
+        declare(pxr, layer, &anim, Specifier::Over)?;
+        if static_pose {
+            return Ok(());
+        }
+        let range = dense_frames(&range, frames);
         let t = layer.attribute_path(pxr, &anim, "translations")?;
         let r = layer.attribute_path(pxr, &anim, "rotations")?;
         let s = layer.attribute_path(pxr, &anim, "scales")?;
-        for f in 0..frames {
+        for f in range {
             let time = animation.start_frame + f as f64;
             layer.set_time_sample(pxr, &t, time, Value::Vec3fArray(&animation.translations[f]))?;
             let rotations: Vec<Quat> = animation.rotations[f]
@@ -118,8 +123,41 @@ pub fn author(
             layer.set_time_sample(pxr, &s, time, Value::Half3Array(scales))?;
             progress.inc(1);
         }
+        Ok(())
+    };
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "motion",
+        file,
+        &plan,
+        std::slice::from_ref(&anim),
+        &mut write_static,
+        &mut write_samples,
+    )
+}
+
+/// The animation prim (kept as it is if this layer has it already) and its three joint
+/// attributes, without values.
+fn declare(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    anim: &str,
+    specifier: Specifier,
+) -> Result<(), PxrError> {
+    match specifier {
+        Specifier::Def => layer.prim(pxr, anim, Specifier::Def, Some("SkelAnimation"))?,
+        _ => layer.over(pxr, anim)?,
     }
-    bind(pxr, layer, skel_root, &anim)
+    for (name, type_name) in [
+        ("translations", "float3[]"),
+        ("rotations", "quatf[]"),
+        ("scales", "half3[]"),
+    ] {
+        layer.attribute(pxr, anim, name, type_name, &AttrOptions::default())?;
+    }
+    Ok(())
 }
 
 /// `skel:animationSource` on the SkelRoot (safer across usdview versions than on the
