@@ -2,9 +2,9 @@
 //!
 //! An Sdf layer holds every sample until it is saved, so a 60-minute take of 10,000 points
 //! (13 GB) cannot live in one layer. Heavy layers (chest, anatomy, droplets, skin, and the
-//! motion layer's joint samples) write
-//! their samples into chunk layers `clips/<layer>.<k>.usdc` of `chunk_frames` frames each,
-//! each saved and released before the next, and the layer itself carries only static data
+//! motion layer's joint samples) write their samples into chunk layers
+//! `clips/<layer>.<k>.usdc` of `chunk_frames` frames each, each saved and released before
+//! the next, and the layer itself carries only static data
 //! plus UsdClipsAPI metadata (with a manifest) pointing at the chunks. Each chunk also holds
 //! the sample just past its end, so stage times between chunks interpolate exactly as a
 //! single layer would. Chunks are independent: `author --frames A:B` writes some of them on

@@ -1,10 +1,11 @@
 //! R-peak accuracy on MIT-BIH records 100 and 105 (lead MLII) against the cardiologists' beat
 //! annotations: sensitivity and positive predictivity with a 150 ms tolerance, one-to-one matching.
+//! The time printed is `process` on the record, its MLII lead conditioned in 5-minute blocks.
 //!
 //! `cargo run --release -p fatigue-signals --example mitdb_score [DATA_DIR]`
 
 use fatigue_signals::readers::wfdb;
-use fatigue_signals::{ekg, ProcessOptions, ReadOptions, Role};
+use fatigue_signals::{ProcessOptions, ReadOptions, Role};
 use std::path::PathBuf;
 
 fn main() {
@@ -38,12 +39,15 @@ fn main() {
             .filter(|a| a.is_beat())
             .map(|a| a.sample as f64 / lead.rate_hz)
             .collect();
+        // The product's path: `process` on the whole record, conditioned in 5-minute blocks.
+        let options = ProcessOptions {
+            ekg_channel: Some("MLII".into()),
+            ..ProcessOptions::default()
+        };
         let started = std::time::Instant::now();
-        let (cleaned, rate) = ekg::clean(&lead.samples, lead.rate_hz, &ProcessOptions::default());
-        let found = ekg::peaks(&cleaned, rate);
-        let series = ekg::rate(&found, rate);
+        let features = fatigue_signals::process(&capture, &options).expect("features");
         let elapsed = started.elapsed();
-        let detected: Vec<f64> = series.peaks.iter().map(|&p| p as f64 / rate).collect();
+        let detected: Vec<f64> = features.ekg.expect("EKG features").r_peaks_s;
         let score = fatigue_signals::score::match_beats(&reference, &detected, 0.15);
         let pass = score.sensitivity() >= 0.997 && score.positive_predictivity() >= 0.997;
         failed |= !pass;

@@ -19,10 +19,15 @@ use crate::options::{Mains, ProcessOptions};
 /// memory and time of everything after in proportion.
 pub const WORK_RATE_HZ: f64 = 500.0;
 
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+pub fn decimation_factor(rate_hz: f64) -> usize {
+    (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
+}
+
 /// Decimation to at most [`WORK_RATE_HZ`], band-pass and mains removal. Returns the signal
 /// and its rate.
 pub fn clean(signal: &[f64], rate_hz: f64, options: &ProcessOptions) -> (Vec<f64>, f64) {
-    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let factor = decimation_factor(rate_hz);
     let reduced;
     let (signal, rate_hz) = if factor > 1 {
         reduced = decimate(signal, factor, rate_hz);
@@ -461,7 +466,7 @@ pub fn qrs_amplitudes(cleaned: &[f64], peaks: &[usize], rate_hz: f64) -> Vec<f64
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A crude but honest EKG: Gaussian P, QRS and T waves at a varying rate, with baseline wander

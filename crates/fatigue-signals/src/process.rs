@@ -209,11 +209,88 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
     Ok(features)
 }
 
+/// EKG is conditioned in blocks of this length, so its memory is that of one block however
+/// long the capture: an hour conditioned whole holds a dozen full-length intermediates.
+const EKG_BLOCK_S: f64 = 300.0;
+/// Each block extends this far past both ends of its core, and keeps beats only in its core:
+/// the filters' edge transients (0.5 Hz high-pass: well under 2 s) and the detector's
+/// threshold learning (its first beats) fall in the margins.
+const EKG_BLOCK_MARGIN_S: f64 = 15.0;
+
+/// R peaks (sample indices at the conditioning rate, ascending) and each one's QRS amplitude,
+/// one block at a time, with that rate.
+fn ekg_beats(
+    samples: &[f64],
+    rate_hz: f64,
+    options: &ProcessOptions,
+    block_s: f64,
+) -> (Vec<usize>, Vec<f64>, f64) {
+    let factor = ekg::decimation_factor(rate_hz);
+    // Block edges on the decimation grid, so every block samples the same instants.
+    let aligned = |seconds: f64| ((seconds * rate_hz) as usize / factor).max(1) * factor;
+    let (block, margin) = (aligned(block_s), aligned(EKG_BLOCK_MARGIN_S));
+    let mut peaks: Vec<usize> = Vec::new();
+    let mut amplitudes: Vec<f64> = Vec::new();
+    let mut work_rate = rate_hz / factor as f64;
+    for core_start in (0..samples.len()).step_by(block) {
+        let whole = samples.len() <= block + margin;
+        let lo = if whole {
+            0
+        } else {
+            core_start.saturating_sub(margin)
+        };
+        let hi = if whole {
+            samples.len()
+        } else {
+            (core_start + block + margin).min(samples.len())
+        };
+        let core_end = if whole {
+            samples.len()
+        } else {
+            (core_start + block).min(samples.len())
+        };
+        let (cleaned, rate) = ekg::clean(&samples[lo..hi], rate_hz, options);
+        work_rate = rate;
+        let offset = lo / factor;
+        let core = (core_start / factor)..core_end.div_ceil(factor);
+        let kept: Vec<usize> = ekg::peaks(&cleaned, rate)
+            .into_iter()
+            .filter(|p| core.contains(&(offset + p)))
+            .collect();
+        let kept_amplitudes = ekg::qrs_amplitudes(&cleaned, &kept, rate);
+        for (p, a) in kept.into_iter().zip(kept_amplitudes) {
+            // A beat on a seam seen by both blocks a sample apart counts once (the detector's
+            // own refractory period is 200 ms).
+            match peaks.last() {
+                Some(&last) if (offset + p - last) as f64 / rate < 0.2 => {
+                    if a > *amplitudes.last().unwrap_or(&0.0) {
+                        *peaks.last_mut().expect("checked") = offset + p;
+                        *amplitudes.last_mut().expect("checked") = a;
+                    }
+                }
+                _ => {
+                    peaks.push(offset + p);
+                    amplitudes.push(a);
+                }
+            }
+        }
+        if whole {
+            break;
+        }
+    }
+    (peaks, amplitudes, work_rate)
+}
+
 fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) -> EkgFeatures {
-    let (cleaned, rate) = ekg::clean(samples, channel.rate_hz, options);
-    let found = ekg::peaks(&cleaned, rate);
+    let (found, found_amplitudes, rate) = ekg_beats(samples, channel.rate_hz, options, EKG_BLOCK_S);
     let series = ekg::rate(&found, rate);
-    let amplitudes = ekg::qrs_amplitudes(&cleaned, &series.peaks, rate);
+    // `rate` drops extra beats: keep the amplitudes of the beats it kept.
+    let mut amplitude_of = found.iter().zip(&found_amplitudes);
+    let amplitudes: Vec<f64> = series
+        .peaks
+        .iter()
+        .map(|p| amplitude_of.find(|(q, _)| *q == p).map_or(0.0, |(_, a)| *a))
+        .collect();
     let ok_hr: Vec<f64> = series
         .hr_bpm
         .iter()
@@ -243,6 +320,30 @@ fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ekg_in_blocks_finds_the_beats_of_the_whole_recording() {
+        // 4 minutes at 2048 Hz (conditioned at 512 Hz), with noise, in 60 s blocks: three
+        // seams, against one pass over the whole.
+        let rate = 2048.0;
+        let (mut x, truth) = crate::ekg::tests::synthetic_ekg(rate, 240.0, false);
+        let mut state = 12345u64;
+        for v in &mut x {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            *v += 80.0 * ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+        }
+        let options = ProcessOptions::default();
+        let (whole, whole_amplitudes, whole_rate) = ekg_beats(&x, rate, &options, 1e9);
+        let (blocks, block_amplitudes, block_rate) = ekg_beats(&x, rate, &options, 60.0);
+        assert_eq!((whole_rate, block_rate), (512.0, 512.0));
+        assert_eq!(whole.len(), truth.len());
+        assert_eq!(blocks, whole);
+        for (a, b) in whole_amplitudes.iter().zip(&block_amplitudes) {
+            assert!((a - b).abs() <= 0.01 * a, "{a} vs {b}");
+        }
+    }
 
     fn capture(channels: Vec<Channel>) -> Capture {
         Capture {

@@ -1,12 +1,15 @@
 //! Sensor dropouts and rails: find non-finite and clipped stretches, interpolate across them and
 //! say so; refuse a channel that is flat or has nothing usable left.
 
+use std::borrow::Cow;
+
 use crate::capture::Channel;
 
-/// A channel's samples made safe for filtering, with a warning per repaired stretch.
+/// A channel's samples made safe for filtering, with a warning per repaired stretch. A clean
+/// channel is borrowed as it is: an hour at 2048 Hz is 59 MB a copy.
 #[derive(Debug, Clone)]
-pub struct Repaired {
-    pub samples: Vec<f64>,
+pub struct Repaired<'a> {
+    pub samples: Cow<'a, [f64]>,
     pub warnings: Vec<String>,
 }
 
@@ -36,27 +39,25 @@ const MIN_CLIPPED_RUN: usize = 5;
 
 /// Interpolate over NaN/inf and clipped stretches. Clipping is a run of at least
 /// `max(5 samples, 10 ms)` sitting exactly on the recording's own maximum or minimum.
-pub fn repair(channel: &Channel, min_seconds: f64) -> Result<Repaired, Unusable> {
+pub fn repair(channel: &Channel, min_seconds: f64) -> Result<Repaired<'_>, Unusable> {
     let x = &channel.samples;
-    let finite: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
-    if finite.is_empty() {
+    let (lo, hi) = x
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if lo > hi {
         return Err(Unusable::NoFiniteSamples);
     }
     if (x.len() as f64) < min_seconds * channel.rate_hz {
         return Err(Unusable::TooShort(channel.duration_s()));
     }
-    let (lo, hi) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
     if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
         return Err(Unusable::Flat(lo));
     }
     let min_run = MIN_CLIPPED_RUN.max((0.01 * channel.rate_hz).ceil() as usize);
-    let mut bad = vec![false; x.len()];
-    let mut warnings = Vec::new();
-    for (span, what) in runs(x, |v| !v.is_finite(), 1)
+    let spans: Vec<((usize, usize), &str)> = runs(x, |v| !v.is_finite(), 1)
         .into_iter()
         .map(|s| (s, "missing (NaN/inf) samples"))
         .chain(
@@ -64,7 +65,16 @@ pub fn repair(channel: &Channel, min_seconds: f64) -> Result<Repaired, Unusable>
                 .into_iter()
                 .map(|s| (s, "clipped samples at the sensor's rail")),
         )
-    {
+        .collect();
+    if spans.is_empty() {
+        return Ok(Repaired {
+            samples: Cow::Borrowed(x),
+            warnings: Vec::new(),
+        });
+    }
+    let mut bad = vec![false; x.len()];
+    let mut warnings = Vec::new();
+    for (span, what) in spans {
         for b in &mut bad[span.0..span.1] {
             *b = true;
         }
@@ -81,7 +91,7 @@ pub fn repair(channel: &Channel, min_seconds: f64) -> Result<Repaired, Unusable>
         return Err(Unusable::NoFiniteSamples);
     }
     Ok(Repaired {
-        samples: interpolate(x, &bad),
+        samples: Cow::Owned(interpolate(x, &bad)),
         warnings,
     })
 }
@@ -155,11 +165,21 @@ mod tests {
     }
 
     #[test]
+    fn a_clean_channel_is_borrowed_not_copied() {
+        let c = channel((0..1000).map(|i| (i as f64 * 0.01).sin()).collect());
+        let r = repair(&c, 1.0).unwrap();
+        assert!(matches!(r.samples, Cow::Borrowed(_)));
+        assert!(r.warnings.is_empty());
+        assert_eq!(&*r.samples, c.samples.as_slice());
+    }
+
+    #[test]
     fn nan_runs_are_interpolated_and_reported() {
         let mut x: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.01).sin()).collect();
         x[100] = f64::NAN;
         x[101] = f64::INFINITY;
-        let r = repair(&channel(x.clone()), 1.0).unwrap();
+        let c = channel(x.clone());
+        let r = repair(&c, 1.0).unwrap();
         assert!(r.samples.iter().all(|v| v.is_finite()));
         assert!((r.samples[100] - (x[99] + (x[102] - x[99]) / 3.0)).abs() < 1e-12);
         assert_eq!(r.warnings.len(), 1);
@@ -176,7 +196,8 @@ mod tests {
         for v in &mut x[400..420] {
             *v = 1.5;
         }
-        let r = repair(&channel(x), 1.0).unwrap();
+        let c = channel(x);
+        let r = repair(&c, 1.0).unwrap();
         assert!(r.warnings.iter().any(|w| w.contains("clipped")));
         assert!(r.samples[410] < 1.5);
         assert_eq!(
