@@ -199,15 +199,49 @@ pub fn moving_average(signal: &[f64], window: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Low-pass (zero-phase, 4th order at 0.4 x the new Nyquist) and keep every `factor`-th sample.
+/// Input samples a block of [`decimate`] covers (8 MB of f64), margins aside.
+const DECIMATE_BLOCK_INPUT: usize = 1 << 20;
+/// Output samples filtered past each end of a block's core and dropped: 128 output samples
+/// are 51 periods of the low-pass cutoff, long after its edge transient has died away.
+const DECIMATE_MARGIN: usize = 128;
+
+/// Low-pass (zero-phase, 4th order at 0.4 x the new rate, i.e. 0.8 x its Nyquist) and keep
+/// every `factor`-th sample. A long signal is filtered a block at a time, so an hour at
+/// 2048 Hz never needs a full-rate copy; blocks sample the same instants as one pass would.
 pub fn decimate(signal: &[f64], factor: usize, rate_hz: f64) -> Vec<f64> {
+    let block = (DECIMATE_BLOCK_INPUT / factor.max(1)).max(4 * DECIMATE_MARGIN);
+    decimate_in_blocks(signal, factor, rate_hz, block)
+}
+
+/// [`decimate`] keeping `block` output samples of each filtered block.
+fn decimate_in_blocks(signal: &[f64], factor: usize, rate_hz: f64, block: usize) -> Vec<f64> {
     if factor <= 1 {
         return signal.to_vec();
     }
     let new_rate = rate_hz / factor as f64;
     let sos = butterworth(4, 0.4 * new_rate, rate_hz, Pass::Low);
-    let smooth = sosfiltfilt(&sos, signal);
-    smooth.into_iter().step_by(factor).collect()
+    let n_out = signal.len().div_ceil(factor);
+    if n_out <= block + 2 * DECIMATE_MARGIN {
+        let smooth = sosfiltfilt(&sos, signal);
+        return smooth.into_iter().step_by(factor).collect();
+    }
+    let mut out = Vec::with_capacity(n_out);
+    for core in (0..n_out).step_by(block) {
+        let first = core.saturating_sub(DECIMATE_MARGIN);
+        let last = (core + block + DECIMATE_MARGIN).min(n_out);
+        let smooth = sosfiltfilt(
+            &sos,
+            &signal[first * factor..(last * factor).min(signal.len())],
+        );
+        out.extend(
+            smooth
+                .into_iter()
+                .step_by(factor)
+                .skip(core - first)
+                .take(block.min(n_out - core)),
+        );
+    }
+    out
 }
 
 /// Median of a slice (NaN-free input expected); 0 for an empty slice.
@@ -288,6 +322,30 @@ pub fn remove_mains(signal: &[f64], rate_hz: f64, mains_hz: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimating_in_blocks_equals_one_pass() {
+        // 20 blocks of 1000 output samples (and a short last one) against one pass.
+        let rate = 2048.0;
+        let x: Vec<f64> = (0..20_500 * 8 + 3)
+            .map(|i| {
+                let t = i as f64 / rate;
+                (2.0 * std::f64::consts::PI * 3.0 * t).sin()
+                    + 0.3 * (2.0 * std::f64::consts::PI * 170.0 * t).sin()
+                    + 0.1 * ((i * 7919) % 101) as f64 / 101.0
+            })
+            .collect();
+        let whole = decimate_in_blocks(&x, 8, rate, usize::MAX / 2);
+        let blocks = decimate_in_blocks(&x, 8, rate, 1000);
+        assert_eq!(whole.len(), x.len().div_ceil(8));
+        assert_eq!(blocks.len(), whole.len());
+        let worst = whole
+            .iter()
+            .zip(&blocks)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "worst difference {worst}");
+    }
 
     fn gain_at(sos: &[Section], freq: f64, rate: f64) -> f64 {
         let w = 2.0 * PI * freq / rate;
