@@ -96,12 +96,15 @@ def scale(paths):
     flushed = all("flush_s" in t for t in takes)
     for t in takes:
         t["to_disk_ms"] = 1000.0 * (t["total_s"] + t.get("flush_s", 0.0)) / t["frames"]
+    split = all("sys_s" in t for t in takes)
     print(f"{'take':>8}{'frames':>9}{'author s':>10}{'ms/frame':>10}{'cpu ms/frame':>14}"
+          + (f"{'(user':>7}{'kernel)':>8}" if split else "")
           + (f"{'flush s':>9}{'to disk ms/frame':>18}" if flushed else "")
           + f"{'peak RSS MiB':>14}{'< 1 GB':>8}")
     for t in takes:
         print(f"{t['seconds'] / 60:6g} m{t['frames']:9}{t['total_s']:10.1f}{t['per_frame_ms']:10.2f}"
               f"{1000.0 * t['cpu_s'] / t['frames']:14.2f}"
+              + (f"{1000.0 * (t['cpu_s'] - t['sys_s']) / t['frames']:7.2f}{1000.0 * t['sys_s'] / t['frames']:8.2f}" if split else "")"
               + (f"{t['flush_s']:9.1f}{t['to_disk_ms']:18.2f}" if flushed else "")
               + f"{t['peak_rss_mib']:14.0f}{'yes' if t['peak_rss_mib'] < RSS_LIMIT_MIB else 'no':>8}")
     print("per layer, ms per frame (where growth comes from):")
@@ -136,6 +139,9 @@ def scale(paths):
     frames_ratio = longest["frames"] / shortest["frames"]
     print(f"{frames_ratio:.0f}x the frames: per-frame time x{time_ratio:.2f} (cpu x{cpu_ratio:.2f}) "
           f"-> {'linear' if time_ratio <= LINEAR_TOLERANCE else 'NOT linear'} (tolerance x{LINEAR_TOLERANCE})")
+    if split:
+        user = lambda t: (t["cpu_s"] - t["sys_s"]) / t["frames"]
+        print(f"{frames_ratio:.0f}x the frames: per-frame user CPU (our code and usd-core, no kernel) x{user(longest) / user(shortest):.2f}")
     if flushed:
         disk_ratio = longest["to_disk_ms"] / shortest["to_disk_ms"]
         print(f"{frames_ratio:.0f}x the frames: per-frame time to disk (author + write-back) x{disk_ratio:.2f} "

@@ -120,6 +120,7 @@ pub fn run(args: &AuthorArgs) -> Result<String, String> {
         "total_s": total_s,
         "per_frame_ms": 1000.0 * total_s / summary.frames.max(1) as f64,
         "cpu_s": after.cpu_since(&before),
+        "sys_s": after.sys_s - before.sys_s,
         "signals_s": signals_s,
         "layers": layers,
         "shot_bytes": layers.iter().filter_map(|l| l["bytes"].as_u64()).sum::<u64>(),

@@ -16,6 +16,8 @@ pub fn seconds_since(start: Instant) -> f64 {
 pub struct Usage {
     /// User + system CPU seconds of every thread so far.
     pub cpu_s: f64,
+    /// The system (kernel) part of `cpu_s`: page faults, page-cache copies, write-back.
+    pub sys_s: f64,
     /// Peak resident set size so far (or since [`reset_peak_rss`]), MiB: the figure
     /// `/usr/bin/time -v` prints as "Maximum resident set size".
     pub peak_rss_mib: f64,
@@ -50,6 +52,7 @@ impl Usage {
         if !ok {
             return Usage {
                 cpu_s: f64::NAN,
+                sys_s: f64::NAN,
                 peak_rss_mib: f64::NAN,
             };
         }
@@ -64,6 +67,7 @@ impl Usage {
             .unwrap_or(usage.ru_maxrss as f64 * bytes_per_unit / (1024.0 * 1024.0));
         Usage {
             cpu_s: seconds(usage.ru_utime) + seconds(usage.ru_stime),
+            sys_s: seconds(usage.ru_stime),
             peak_rss_mib,
         }
     }
@@ -153,6 +157,7 @@ mod tests {
                 t0 + Duration::from_millis(dt),
                 Usage {
                     cpu_s,
+                    sys_s: 0.0,
                     peak_rss_mib: 100.0 + dt as f64,
                 },
             )
