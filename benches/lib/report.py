@@ -104,7 +104,7 @@ def scale(paths):
     for t in takes:
         print(f"{t['seconds'] / 60:6g} m{t['frames']:9}{t['total_s']:10.1f}{t['per_frame_ms']:10.2f}"
               f"{1000.0 * t['cpu_s'] / t['frames']:14.2f}"
-              + (f"{1000.0 * (t['cpu_s'] - t['sys_s']) / t['frames']:7.2f}{1000.0 * t['sys_s'] / t['frames']:8.2f}" if split else "")"
+              + (f"{1000.0 * (t['cpu_s'] - t['sys_s']) / t['frames']:7.2f}{1000.0 * t['sys_s'] / t['frames']:8.2f}" if split else "")
               + (f"{t['flush_s']:9.1f}{t['to_disk_ms']:18.2f}" if flushed else "")
               + f"{t['peak_rss_mib']:14.0f}{'yes' if t['peak_rss_mib'] < RSS_LIMIT_MIB else 'no':>8}")
     print("per layer, ms per frame (where growth comes from):")

@@ -119,93 +119,10 @@ pub fn validate_shot(
                 .unwrap_or_default()
         })
         .collect();
-    let py_code = c"
-def fatigue_checks(stage, layers, samples_checked):
-    import os
-    from pxr import Sdf, UsdGeom, UsdSkel, Usd
-    out = []
-    def err(check, msg): out.append(('error', check, msg))
-    root = stage.GetRootLayer()
-    up = UsdGeom.GetStageUpAxis(stage); mpu = UsdGeom.GetStageMetersPerUnit(stage)
-    for layer in layers:
-        name = os.path.basename(layer.identifier)
-        root_spec = layer.pseudoRoot
-        if root_spec.HasInfo('upAxis') and root_spec.GetInfo('upAxis') != up:
-            err('units', '%s: upAxis %s differs from the stage %s' % (name, root_spec.GetInfo('upAxis'), up))
-        if root_spec.HasInfo('metersPerUnit') and abs(root_spec.GetInfo('metersPerUnit') - mpu) > 1e-12:
-            err('units', '%s: metersPerUnit %s differs from the stage %s' % (name, root_spec.GetInfo('metersPerUnit'), mpu))
-        for dep in list(layer.subLayerPaths) + [str(p) for p in layer.GetCompositionAssetDependencies()]:
-            if os.path.isabs(dep) or (len(dep) > 1 and dep[1] == ':'):
-                err('relative-paths', '%s: absolute asset path %s' % (name, dep))
-        def visit(path):
-            spec = layer.GetObjectAtPath(path)
-            if isinstance(spec, Sdf.PrimSpec):
-                prim = stage.GetPrimAtPath(path)
-                if spec.specifier == Sdf.SpecifierOver and not (prim and prim.IsDefined()):
-                    err('over-targets', '%s: over %s lands on no prim the base defines' % (name, path))
-            elif isinstance(spec, Sdf.AttributeSpec):
-                value_type = str(spec.typeName)
-                if value_type == 'asset':
-                    v = spec.default
-                    if v is not None and os.path.isabs(v.path):
-                        err('relative-paths', '%s: %s is an absolute path %s' % (name, path, v.path))
-        layer.Traverse(Sdf.Path.absoluteRootPath, visit)
-    for prim in stage.Traverse():
-        if prim.IsA(UsdGeom.Mesh):
-            attr = UsdGeom.Mesh(prim).GetPointsAttr()
-            rest = attr.Get(Usd.TimeCode.Default())
-            counts = UsdGeom.Mesh(prim).GetFaceVertexIndicesAttr().Get()
-            need = (max(counts) + 1) if counts else 0
-            times = attr.GetTimeSamples()
-            step = max(1, len(times) // max(1, samples_checked))
-            for t in times[::step]:
-                v = attr.Get(t)
-                n = len(v) if v is not None else 0
-                if (rest is not None and n != len(rest)) or n < need:
-                    err('point-counts', '%s: %d points at time %s, base has %d' % (prim.GetPath(), n, t, len(rest) if rest is not None else -1))
-                    break
-        if prim.IsA(UsdSkel.Animation):
-            anim = UsdSkel.Animation(prim)
-            joints = anim.GetJointsAttr().Get() or []
-            shapes = anim.GetBlendShapesAttr().Get() or []
-            for getter, expect, what in ((anim.GetTranslationsAttr, len(joints), 'translations'), (anim.GetRotationsAttr, len(joints), 'rotations'), (anim.GetScalesAttr, len(joints), 'scales'), (anim.GetBlendShapeWeightsAttr, len(shapes), 'blendShapeWeights')):
-                attr = getter()
-                times = attr.GetTimeSamples()
-                if expect and not times and attr.Get() is None and what != 'blendShapeWeights':
-                    err('skel-animation', '%s: %s not authored (Hydra 2 drops the geometry)' % (prim.GetPath(), what))
-                step = max(1, len(times) // max(1, samples_checked))
-                for t in times[::step]:
-                    v = attr.Get(t)
-                    if v is None or len(v) != expect:
-                        err('skel-animation', '%s: %s has %d entries at time %s, expected %d' % (prim.GetPath(), what, len(v) if v is not None else 0, t, expect))
-                        break
-    return out
-";
-    let globals = pyo3::types::PyDict::new(pxr.py);
-    pxr.py.run(py_code, Some(&globals), None).context(ctx)?;
-    let check = globals
-        .get_item("fatigue_checks")
-        .context(ctx)?
-        .ok_or_else(|| PxrError::Python {
-            context: ctx(),
-            message: "check function missing".into(),
-        })?;
-    let layer_list = pyo3::types::PyList::new(pxr.py, &ours).context(ctx)?;
-    let results: Vec<(String, String, String)> = check
-        .call1((&stage, layer_list, samples_checked))
-        .and_then(|r| r.extract())
-        .context(ctx)?;
-    for (severity, check, message) in results {
-        findings.push(Finding {
-            severity: if severity == "error" {
-                "error"
-            } else {
-                "warning"
-            },
-            check,
-            message,
-        });
+    for layer in &ours {
+        layer_rules(pxr, &stage, layer, &mut findings).context(ctx)?;
     }
+    stage_rules(pxr, &stage, samples_checked, &mut findings).context(ctx)?;
     if ours.is_empty() {
         findings.push(Finding {
             severity: "warning",
@@ -218,4 +135,237 @@ def fatigue_checks(stage, layers, samples_checked):
         layers_checked: layer_names,
         findings,
     })
+}
+
+fn error(out: &mut Vec<Finding>, check: &str, message: String) {
+    out.push(Finding {
+        severity: "error",
+        check: check.into(),
+        message,
+    });
+}
+
+/// A path on this machine (POSIX absolute, or a Windows drive letter).
+fn is_absolute(path: &str) -> bool {
+    Path::new(path).is_absolute() || path.as_bytes().get(1) == Some(&b':')
+}
+
+/// One layer we wrote: units match the stage, asset paths are relative, and every `over`
+/// lands on a prim something defines.
+fn layer_rules<'py>(
+    pxr: &Pxr<'py>,
+    stage: &Bound<'py, PyAny>,
+    layer: &Bound<'py, PyAny>,
+    out: &mut Vec<Finding>,
+) -> PyResult<()> {
+    let geom = PyModule::import(pxr.py, "pxr.UsdGeom")?;
+    let identifier: String = layer.getattr("identifier")?.extract()?;
+    let name = Path::new(&identifier)
+        .file_name()
+        .map_or(identifier.clone(), |n| n.to_string_lossy().into_owned());
+    let root = layer.getattr("pseudoRoot")?;
+    let up: String = geom.call_method1("GetStageUpAxis", (stage,))?.extract()?;
+    let mpu: f64 = geom
+        .call_method1("GetStageMetersPerUnit", (stage,))?
+        .extract()?;
+    if root.call_method1("HasInfo", ("upAxis",))?.is_truthy()? {
+        let own: String = root.call_method1("GetInfo", ("upAxis",))?.extract()?;
+        if own != up {
+            error(
+                out,
+                "units",
+                format!("{name}: upAxis {own} differs from the stage {up}"),
+            );
+        }
+    }
+    if root
+        .call_method1("HasInfo", ("metersPerUnit",))?
+        .is_truthy()?
+    {
+        let own: f64 = root
+            .call_method1("GetInfo", ("metersPerUnit",))?
+            .extract()?;
+        if (own - mpu).abs() > 1e-12 {
+            error(
+                out,
+                "units",
+                format!("{name}: metersPerUnit {own} differs from the stage {mpu}"),
+            );
+        }
+    }
+    let mut dependencies: Vec<String> = layer.getattr("subLayerPaths")?.extract()?;
+    for dep in layer
+        .call_method0("GetCompositionAssetDependencies")?
+        .try_iter()?
+    {
+        dependencies.push(dep?.str()?.to_string());
+    }
+    for dep in dependencies.iter().filter(|d| is_absolute(d)) {
+        error(
+            out,
+            "relative-paths",
+            format!("{name}: absolute asset path {dep}"),
+        );
+    }
+    let sdf = &pxr.sdf;
+    let over = sdf.getattr("SpecifierOver")?;
+    let asset_type = sdf.getattr("ValueTypeNames")?.getattr("Asset")?;
+    // Depth-first over the prim specs (nothing we write has variants).
+    let mut pending: Vec<Bound<'py, PyAny>> = root
+        .getattr("nameChildren")?
+        .try_iter()?
+        .collect::<PyResult<_>>()?;
+    while let Some(spec) = pending.pop() {
+        let path = spec.getattr("path")?;
+        if spec.getattr("specifier")?.eq(&over)? {
+            let prim = stage.call_method1("GetPrimAtPath", (&path,))?;
+            let defined = prim.is_truthy()? && prim.call_method0("IsDefined")?.is_truthy()?;
+            if !defined {
+                error(
+                    out,
+                    "over-targets",
+                    format!(
+                        "{name}: over {} lands on no prim the base defines",
+                        path.str()?
+                    ),
+                );
+            }
+        }
+        for attr in spec.getattr("attributes")?.try_iter()? {
+            let attr = attr?;
+            if !attr.getattr("typeName")?.eq(&asset_type)? {
+                continue;
+            }
+            let value = attr.getattr("default")?;
+            if value.is_none() {
+                continue;
+            }
+            let asset: String = value.getattr("path")?.extract()?;
+            if is_absolute(&asset) {
+                error(
+                    out,
+                    "relative-paths",
+                    format!(
+                        "{name}: {} is an absolute path {asset}",
+                        attr.getattr("path")?.str()?
+                    ),
+                );
+            }
+        }
+        for child in spec.getattr("nameChildren")?.try_iter()? {
+            pending.push(child?);
+        }
+    }
+    Ok(())
+}
+
+/// Up to `samples_checked` time samples of `attr`, spread evenly over its samples.
+fn sampled_times(attr: &Bound<'_, PyAny>, samples_checked: usize) -> PyResult<Vec<f64>> {
+    let times: Vec<f64> = attr.call_method0("GetTimeSamples")?.extract()?;
+    let step = (times.len() / samples_checked.max(1)).max(1);
+    Ok(times.into_iter().step_by(step).collect())
+}
+
+/// Length of a value (0 for None).
+fn value_len(value: &Bound<'_, PyAny>) -> PyResult<usize> {
+    if value.is_none() {
+        Ok(0)
+    } else {
+        value.len()
+    }
+}
+
+/// The composed stage: animated meshes keep their point count, and every SkelAnimation
+/// array has one entry per joint (or blend shape) at every sample.
+fn stage_rules<'py>(
+    pxr: &Pxr<'py>,
+    stage: &Bound<'py, PyAny>,
+    samples_checked: usize,
+    out: &mut Vec<Finding>,
+) -> PyResult<()> {
+    let geom = PyModule::import(pxr.py, "pxr.UsdGeom")?;
+    let skel = PyModule::import(pxr.py, "pxr.UsdSkel")?;
+    let mesh_type = geom.getattr("Mesh")?;
+    let animation_type = skel.getattr("Animation")?;
+    let default_time = pxr.usd.getattr("TimeCode")?.call_method0("Default")?;
+    for prim in stage.call_method0("Traverse")?.try_iter()? {
+        let prim = prim?;
+        let path = prim.call_method0("GetPath")?.str()?.to_string();
+        if prim.call_method1("IsA", (&mesh_type,))?.is_truthy()? {
+            let mesh = mesh_type.call1((&prim,))?;
+            let points = mesh.call_method0("GetPointsAttr")?;
+            let rest = points.call_method1("Get", (&default_time,))?;
+            let indices: Vec<i64> = {
+                let v = mesh
+                    .call_method0("GetFaceVertexIndicesAttr")?
+                    .call_method0("Get")?;
+                if v.is_none() {
+                    Vec::new()
+                } else {
+                    v.try_iter()?
+                        .map(|i| i?.extract::<i64>())
+                        .collect::<PyResult<_>>()?
+                }
+            };
+            let need = indices.iter().max().map_or(0, |m| (m + 1) as usize);
+            let rest_len = (!rest.is_none()).then(|| rest.len()).transpose()?;
+            for t in sampled_times(&points, samples_checked)? {
+                let n = value_len(&points.call_method1("Get", (t,))?)?;
+                if rest_len.is_some_and(|r| r != n) || n < need {
+                    error(
+                        out,
+                        "point-counts",
+                        format!(
+                            "{path}: {n} points at time {t}, base has {}",
+                            rest_len.map_or(-1, |r| r as i64)
+                        ),
+                    );
+                    break;
+                }
+            }
+        }
+        if prim.call_method1("IsA", (&animation_type,))?.is_truthy()? {
+            let anim = animation_type.call1((&prim,))?;
+            let count = |getter: &str| -> PyResult<usize> {
+                value_len(&anim.call_method0(getter)?.call_method0("Get")?)
+            };
+            let joints = count("GetJointsAttr")?;
+            let shapes = count("GetBlendShapesAttr")?;
+            for (getter, expect, what) in [
+                ("GetTranslationsAttr", joints, "translations"),
+                ("GetRotationsAttr", joints, "rotations"),
+                ("GetScalesAttr", joints, "scales"),
+                ("GetBlendShapeWeightsAttr", shapes, "blendShapeWeights"),
+            ] {
+                let attr = anim.call_method0(getter)?;
+                let times = sampled_times(&attr, samples_checked)?;
+                if expect > 0
+                    && times.is_empty()
+                    && attr.call_method0("Get")?.is_none()
+                    && what != "blendShapeWeights"
+                {
+                    error(
+                        out,
+                        "skel-animation",
+                        format!("{path}: {what} not authored (Hydra 2 drops the geometry)"),
+                    );
+                }
+                for t in times {
+                    let value = attr.call_method1("Get", (t,))?;
+                    if value.is_none() || value.len()? != expect {
+                        error(
+                            out,
+                            "skel-animation",
+                            format!(
+                                "{path}: {what} has {} entries at time {t}, expected {expect}",
+                                value_len(&value)?
+                            ),
+                        );
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }

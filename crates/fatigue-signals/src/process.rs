@@ -317,6 +317,24 @@ fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) ->
     }
 }
 
+/// Above this many samples in all (about 13 minutes of five channels at 2048 Hz) channels
+/// are conditioned one after another: measured at 60 minutes, five at once peaked near
+/// 850 MB of intermediates (benches/RESULTS.md).
+const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
+
+/// `rayon::join` when `parallel`, else the two calls in order (same results either way).
+fn maybe_join<A: Send, B: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -416,23 +434,5 @@ mod tests {
                 && text.contains("'gsr'"),
             "{text}"
         );
-    }
-}
-
-/// Above this many samples in all (about 13 minutes of five channels at 2048 Hz) channels
-/// are conditioned one after another: measured at 60 minutes, five at once peaked near
-/// 850 MB of intermediates (benches/RESULTS.md).
-const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
-
-/// `rayon::join` when `parallel`, else the two calls in order (same results either way).
-fn maybe_join<A: Send, B: Send>(
-    parallel: bool,
-    a: impl FnOnce() -> A + Send,
-    b: impl FnOnce() -> B + Send,
-) -> (A, B) {
-    if parallel {
-        rayon::join(a, b)
-    } else {
-        (a(), b())
     }
 }
