@@ -1,31 +1,18 @@
 //! Opening shot.usda, the chest points at a frame are exactly the rest points plus the
 //! organ model's displacement for that frame's lung and heart volumes.
 
-use fatigue_author::pipeline::{author, features_of, AuthorRequest, CaptureInput};
-use fatigue_physiology::synth::{synthesize, SynthOptions};
+mod common;
+
+use fatigue_author::pipeline::{author, features_of, AuthorRequest};
 use fatigue_physiology::{Model, ParamOptions};
 use glam::Vec3;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use std::path::Path;
 
 #[test]
 fn composed_chest_points_are_rest_plus_the_computed_displacement() {
-    let base = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/character.usda"
-    ));
-    let (capture, _) = synthesize(&SynthOptions {
-        idle_s: 4.0,
-        duration_s: 8.0,
-        cooldown_s: 2.0,
-        seed: 11,
-        ..SynthOptions::default()
-    });
-    let input = CaptureInput::InMemory {
-        capture: Box::new(capture),
-        label: "synthetic".into(),
-    };
+    let base = common::default_base();
+    let input = common::synthetic_capture(4.0, 8.0, 2.0, 11);
     let out = tempfile::tempdir().unwrap();
     let mut request =
         AuthorRequest::new(input.clone(), base.to_path_buf(), out.path().join("shot"));
@@ -49,7 +36,7 @@ fn composed_chest_points_are_rest_plus_the_computed_displacement() {
     )
     .unwrap();
     let character =
-        fatigue_pxr::with_pxr(|pxr| fatigue_pxr::read_character(pxr, base, None)).unwrap();
+        fatigue_pxr::with_pxr(|pxr| fatigue_pxr::read_character(pxr, &base, None)).unwrap();
     let regions = fatigue_rig::regions::find_regions(&character, &Default::default()).unwrap();
     let mesh = &character.meshes[0];
     let chest =
@@ -58,12 +45,7 @@ fn composed_chest_points_are_rest_plus_the_computed_displacement() {
     let shot = out.path().join("shot/shot.usda");
     let mut checked = 0;
     fatigue_pxr::with_pxr(|pxr| {
-        let stage = pxr
-            .usd
-            .getattr("Stage")
-            .unwrap()
-            .call_method1("Open", (shot.to_str().unwrap(),))
-            .unwrap();
+        let stage = common::open_stage(pxr, &shot);
         let points = stage
             .call_method1("GetPrimAtPath", (mesh.path.as_str(),))
             .unwrap()

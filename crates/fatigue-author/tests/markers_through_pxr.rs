@@ -1,7 +1,9 @@
 //! Every C3D marker sample with a valid residual survives into the authored layer.
 
-use fatigue_author::pipeline::{author, AuthorRequest, CaptureInput};
-use fatigue_physiology::synth::{synthesize, SynthOptions};
+mod common;
+
+use fatigue_author::pipeline::{author, AuthorRequest};
+use fatigue_physiology::synth::SynthOptions;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use std::path::Path;
@@ -21,23 +23,10 @@ fn vicon_markers_round_trip_within_1e_4_of_the_file() {
     let Some(c3d_path) = shared("mocap/c3d/Vicon.c3d") else {
         return;
     };
-    let base = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/character.usda"
-    ));
-    let (capture, _) = synthesize(&SynthOptions {
-        idle_s: 4.0,
-        duration_s: 6.0,
-        cooldown_s: 2.0,
-        ..SynthOptions::default()
-    });
     let out = tempfile::tempdir().unwrap();
     let mut request = AuthorRequest::new(
-        CaptureInput::InMemory {
-            capture: Box::new(capture),
-            label: "synthetic".into(),
-        },
-        base.to_path_buf(),
+        common::synthetic_capture(4.0, 6.0, 2.0, SynthOptions::default().seed),
+        common::default_base(),
         out.path().join("shot"),
     );
     request.fps = Some(24.0);

@@ -2,29 +2,16 @@
 //! joint transforms a single motion layer gives, and the face's blend-shape weights on the
 //! same prim still resolve.
 
-use fatigue_author::pipeline::{author, AuthorRequest, CaptureInput, MotionSource};
+mod common;
+
+use fatigue_author::pipeline::{author, AuthorRequest, MotionSource};
 use fatigue_motion::procedural::MotionOptions;
-use fatigue_physiology::synth::{synthesize, SynthOptions};
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
 
 fn shot(chunk_frames: usize, out: &Path) -> PathBuf {
-    let base = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/character.usda"
-    ));
-    let (capture, _) = synthesize(&SynthOptions {
-        idle_s: 2.0,
-        duration_s: 6.0,
-        cooldown_s: 2.0,
-        seed: 5,
-        ..SynthOptions::default()
-    });
-    let input = CaptureInput::InMemory {
-        capture: Box::new(capture),
-        label: "synthetic".into(),
-    };
-    let mut request = AuthorRequest::new(input, base.to_path_buf(), out.to_path_buf());
+    let input = common::synthetic_capture(2.0, 6.0, 2.0, 5);
+    let mut request = AuthorRequest::new(input, common::default_base(), out.to_path_buf());
     request.fps = Some(6.0);
     request.motion = MotionSource::Procedural(MotionOptions {
         fps: 6.0,
@@ -44,12 +31,7 @@ fn shot(chunk_frames: usize, out: &Path) -> PathBuf {
 fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
     fatigue_pxr::with_pxr(|pxr| {
         let skel = pxr.module("pxr.UsdSkel").unwrap();
-        let stage = pxr
-            .usd
-            .getattr("Stage")
-            .unwrap()
-            .call_method1("Open", (shot.to_str().unwrap(),))
-            .unwrap();
+        let stage = common::open_stage(pxr, &shot);
         let prim = stage
             .call_method1("GetPrimAtPath", ("/Character/FatigueAnimation",))
             .unwrap();
