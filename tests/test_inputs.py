@@ -141,10 +141,13 @@ def test_usage_errors_exit_2_and_help_exits_0():
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_killing_author_mid_run_leaves_nothing_in_out(tmp_path, sig):
+@pytest.mark.parametrize("after_s", [0.2, 0.9])
+def test_killing_author_mid_run_leaves_nothing_in_out(tmp_path, sig, after_s):
+    # Two moments, so the signal lands in different stages (early layers, chest chunks being
+    # saved): the handler must remove the staging folder while the run is still writing it.
     out = tmp_path / "out"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "fatigue_usd", "demo", "--out", str(out), "--duration", "120", "--fps", "30", "--quiet"],
+        [sys.executable, "-m", "fatigue_usd", "demo", "--out", str(out), "--duration", "240", "--fps", "30", "--quiet"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     # Wait until the run is really writing (its staging folder exists), then signal it.
@@ -155,7 +158,8 @@ def test_killing_author_mid_run_leaves_nothing_in_out(tmp_path, sig):
     while time.time() < deadline and not staging_exists():
         time.sleep(0.05)
     assert staging_exists(), "the run never started writing"
-    time.sleep(0.5)
+    time.sleep(after_s)
+    assert proc.poll() is None, "the run ended before the signal: lengthen the demo"
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode != 0, "an interrupted run must not report success"

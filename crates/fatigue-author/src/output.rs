@@ -7,10 +7,17 @@
 //! a half-written layer, and a failed run leaves it as it was.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// Staging folders alive in this process, for the interrupt handler.
 static LIVE_STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Set by the interrupt handler: from then on no staging folder is (re)created and no
+/// commit starts.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Held while a commit moves files into `--out`, so an interrupt waits for it instead of
+/// cutting it in half.
+static COMMITTING: Mutex<()> = Mutex::new(());
 
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -97,7 +104,9 @@ impl StagedOutput {
             self.files.push(name.to_string());
         }
         let p = self.staging.join(name);
-        if let Some(dir) = p.parent() {
+        // After an interrupt the staging folder is being removed: recreating it would leave
+        // it behind, so the write that follows fails instead and the run unwinds.
+        if let (Some(dir), false) = (p.parent(), INTERRUPTED.load(Ordering::SeqCst)) {
             let _ = std::fs::create_dir_all(dir);
         }
         p
@@ -110,6 +119,13 @@ impl StagedOutput {
 
     /// Move every staged file into `out`. Returns their final paths.
     pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
+        let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            return Err(OutputError::Refused {
+                path: self.out.clone(),
+                message: "interrupted before the layers were moved in; nothing was written".into(),
+            });
+        }
         std::fs::create_dir_all(&self.out).map_err(io(&self.out))?;
         let mut done = Vec::new();
         for name in &self.files {
@@ -138,14 +154,26 @@ impl Drop for StagedOutput {
     }
 }
 
-/// Remove every live staging folder (called from the interrupt handler).
+/// Remove every live staging folder (called from the interrupt handler, on its own thread
+/// while the run may still be writing). Waits for a commit in progress to finish. A file
+/// the run is writing can appear between `remove_dir_all`'s listing and its last rmdir, so
+/// it tries again until the folder is gone (for up to two seconds); once it is gone, no
+/// new file can land in it, because `path` no longer recreates folders.
 pub fn remove_all_staging() {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+    let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
     let dirs = LIVE_STAGING
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .clone();
     for d in dirs {
-        let _ = std::fs::remove_dir_all(d);
+        for _ in 0..100 {
+            let _ = std::fs::remove_dir_all(&d);
+            if !d.exists() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
     }
 }
 
