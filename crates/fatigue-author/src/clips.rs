@@ -89,6 +89,7 @@ pub fn write_heavy_layer(
     write_static: &mut dyn FnMut(&Layer<'_>) -> Result<(), PxrError>,
     write_samples: &mut SampleWriter<'_>,
 ) -> Result<(), PxrError> {
+    stop_if_interrupted(staged)?;
     if !plan.chunked() {
         if plan.write_layers {
             let layer = basics.create_layer(pxr, &staged.path(file), name)?;
@@ -103,6 +104,7 @@ pub fn write_heavy_layer(
         if !plan.wants_chunk(chunk) {
             continue;
         }
+        stop_if_interrupted(staged)?;
         let layer = basics.create_layer(pxr, &staged.path(&chunk_name(name, k)), name)?;
         write_samples(&layer, chunk.clone())?;
         layer.save()?;
@@ -135,6 +137,14 @@ pub fn write_heavy_layer(
         layer.save()?;
     }
     Ok(())
+}
+
+/// An error once SIGINT/SIGTERM has arrived, so the run stops before its next layer file.
+fn stop_if_interrupted(staged: &StagedOutput) -> Result<(), PxrError> {
+    crate::output::check_interrupted().map_err(|source| PxrError::Io {
+        path: staged.final_dir().display().to_string(),
+        source,
+    })
 }
 
 /// Dense samples for `frames`, plus the one just past its end (capped at the last frame).

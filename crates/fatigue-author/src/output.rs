@@ -2,9 +2,11 @@
 //!
 //! Every file of a run is written into a hidden staging folder beside `--out`
 //! (`.<out>.partial-<pid>`, same filesystem, so renames are atomic) and moved into
-//! `--out` only when the whole layer set is saved. An error drops the staging folder; an
-//! interrupt (SIGINT/SIGTERM) removes it from the signal handler. So `--out` never holds
-//! a half-written layer, and a failed run leaves it as it was.
+//! `--out` only when the whole layer set is saved. An error drops the staging folder, and so
+//! does an interrupt (SIGINT/SIGTERM). So `--out` never holds
+//! a half-written layer, and a failed run leaves it as it was. On an interrupt the run stops
+//! at its next layer or chunk ([`check_interrupted`]) and unwinds, which removes the folder
+//! after its last write ([`stop_and_remove_staging`] waits for that).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -81,6 +83,7 @@ impl StagedOutput {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "out".into());
+        check_interrupted().map_err(io(out))?;
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&staging);
         std::fs::create_dir_all(&staging).map_err(|source| OutputError::Io {
@@ -154,19 +157,46 @@ impl Drop for StagedOutput {
     }
 }
 
-/// Remove every live staging folder (called from the interrupt handler, on its own thread
-/// while the run may still be writing). Waits for a commit in progress to finish. A file
-/// the run is writing can appear between `remove_dir_all`'s listing and its last rmdir, so
-/// it tries again until the folder is gone (for up to two seconds); once it is gone, no
-/// new file can land in it, because `path` no longer recreates folders.
-pub fn remove_all_staging() {
+/// Whether an interrupt has arrived (the run should stop at its next layer or chunk).
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// An error once an interrupt has arrived: called between layers and chunks, so the run
+/// unwinds and its own `Drop` removes the staging folder after its last write.
+pub fn check_interrupted() -> std::io::Result<()> {
+    if interrupted() {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::Interrupted,
+            "interrupted; nothing was written to --out",
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// The interrupt handler's part, on its own thread while the run may still be writing.
+///
+/// It cannot just delete the staging folders: usd-core recreates a missing folder when it
+/// creates or saves a layer, so a layer being saved at that moment would be left behind.
+/// Instead it raises the flag the run checks between layers and chunks, and waits (up to
+/// `patience`) for the run to unwind and remove its folders itself. Only what is still
+/// there after that (a run busy in a long computation, not writing) is removed here, and
+/// a commit in progress is let finish first.
+pub fn stop_and_remove_staging(patience: std::time::Duration) {
     INTERRUPTED.store(true, Ordering::SeqCst);
+    let started = std::time::Instant::now();
+    let live = || {
+        LIVE_STAGING
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    };
+    while !live().is_empty() && started.elapsed() < patience {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
     let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
-    let dirs = LIVE_STAGING
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .clone();
-    for d in dirs {
+    for d in live() {
         for _ in 0..100 {
             let _ = std::fs::remove_dir_all(&d);
             if !d.exists() {

@@ -370,6 +370,7 @@ fn author_with(
         )?;
     }
     sublayers.push("state.usda".into());
+    interrupt_point()?;
 
     let skel_root = character.skel_root.clone();
     let mut face_channels: Vec<String> = Vec::new();
@@ -418,6 +419,7 @@ fn author_with(
             })
             .collect();
         sublayers.push("face.usda".into());
+        interrupt_point()?;
     } else {
         warnings.push(
             "the base has no SkelRoot: face weights are not authored (they need UsdSkel)".into(),
@@ -479,6 +481,7 @@ fn author_with(
         &plan,
     )?;
     sublayers.push("skin.usdc".into());
+    interrupt_point()?;
 
     // chest: the organ model's displacement of the rest points.
     let chest_models: Vec<(usize, fatigue_rig::chest::ChestModel)> = character
@@ -568,6 +571,7 @@ fn author_with(
     }
     progress.finish_and_clear();
     sublayers.push("chest.usdc".into());
+    interrupt_point()?;
 
     // anatomy: organs inside the torso.
     if request.anatomy {
@@ -615,6 +619,7 @@ fn author_with(
             )?;
             progress.finish_and_clear();
             sublayers.push("anatomy.usdc".into());
+            interrupt_point()?;
         }
     }
 
@@ -644,12 +649,16 @@ fn author_with(
             )?;
             progress.finish_and_clear();
             sublayers.push("droplets.usdc".into());
+            interrupt_point()?;
         }
     }
 
     // motion: the one SkelAnimation.
+    // Whether the joint samples went into clips (a static pose has none).
+    let mut motion_chunked = false;
     if let (Some(skel_root), Some(mut animation)) = (&skel_root, animation) {
         truncate_animation(&mut animation, frame_count);
+        motion_chunked = animation.frame_count() > 1;
         let progress = progress_bar(
             request.show_progress,
             animation.frame_count() as u64,
@@ -667,6 +676,7 @@ fn author_with(
         )?;
         progress.finish_and_clear();
         sublayers.push("motion.usdc".into());
+        interrupt_point()?;
     }
 
     // markers: the optical markers, for comparison with the retargeted skeleton.
@@ -684,6 +694,7 @@ fn author_with(
             )?;
         }
         sublayers.push("markers.usdc".into());
+        interrupt_point()?;
     }
 
     // Root and shot.
@@ -719,7 +730,15 @@ fn author_with(
     });
     if writes_layers {
         if plan.chunked() {
-            check_chunks_present(&request.out, &plan, &order)?;
+            let chunked: Vec<&str> = order
+                .iter()
+                .map(String::as_str)
+                .filter(|l| {
+                    ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(l)
+                        || (*l == "motion.usdc" && motion_chunked)
+                })
+                .collect();
+            check_chunks_present(&request.out, &plan, &chunked)?;
         }
         shot::write_root(
             pxr,
@@ -794,16 +813,15 @@ fn clip_plan(
     Ok(plan)
 }
 
-/// `--assemble` ties together chunks earlier runs wrote: every one must be there.
+/// `--assemble` ties together chunks earlier runs wrote: every one of `chunked_layers`
+/// must be there.
 fn check_chunks_present(
     out: &Path,
     plan: &crate::clips::ClipPlan,
-    layers: &[String],
+    chunked_layers: &[&str],
 ) -> Result<(), AuthorError> {
     if plan.only_frames.as_ref().is_some_and(|r| r.is_empty()) {
-        for layer in layers.iter().filter(|l| {
-            ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(&l.as_str())
-        }) {
+        for layer in chunked_layers {
             let name = layer.trim_end_matches(".usdc");
             for (k, chunk) in plan.chunks().iter().enumerate() {
                 let file = out.join(crate::clips::chunk_name(name, k));
@@ -852,6 +870,12 @@ fn model_token(model: Model) -> &'static str {
         Model::Data => "data",
         Model::Sine => "sine",
     }
+}
+
+/// Stop between layers once SIGINT/SIGTERM has arrived: the error unwinds the run, and
+/// dropping its StagedOutput removes the staging folder after the last write.
+fn interrupt_point() -> Result<(), AuthorError> {
+    crate::output::check_interrupted().map_err(|e| AuthorError::Input(e.to_string()))
 }
 
 fn truncate_animation(a: &mut SkelAnimation, frames: usize) {

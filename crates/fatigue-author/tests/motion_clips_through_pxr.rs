@@ -4,12 +4,17 @@
 
 mod common;
 
-use fatigue_author::pipeline::{author, AuthorRequest, MotionSource};
+use fatigue_author::pipeline::{author, AuthorRequest, MotionSource, RunPart};
 use fatigue_motion::procedural::MotionOptions;
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
 
 fn shot(chunk_frames: usize, out: &Path) -> PathBuf {
+    author(&request(chunk_frames, out)).unwrap();
+    out.join("shot.usda")
+}
+
+fn request(chunk_frames: usize, out: &Path) -> AuthorRequest {
     let input = common::synthetic_capture(2.0, 6.0, 2.0, 5);
     let mut request = AuthorRequest::new(input, common::default_base(), out.to_path_buf());
     request.fps = Some(6.0);
@@ -23,15 +28,14 @@ fn shot(chunk_frames: usize, out: &Path) -> PathBuf {
     request.anatomy = false;
     request.droplets = false;
     request.chunk_frames = chunk_frames;
-    author(&request).unwrap();
-    out.join("shot.usda")
+    request
 }
 
 /// Per frame, every joint's local transform as UsdSkel computes it (16 doubles a joint).
 fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
     fatigue_pxr::with_pxr(|pxr| {
         let skel = pxr.module("pxr.UsdSkel").unwrap();
-        let stage = common::open_stage(pxr, &shot);
+        let stage = common::open_stage(pxr, shot);
         let prim = stage
             .call_method1("GetPrimAtPath", ("/Character/FatigueAnimation",))
             .unwrap();
@@ -121,4 +125,26 @@ fn joint_motion_in_value_clips_equals_one_layer() {
         moved |= x != &a[0];
     }
     assert!(moved, "the joints move, so the comparison compares motion");
+}
+
+#[test]
+fn assembling_without_a_motion_chunk_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shot");
+    // Frames 0..7 only: the first chunk of every chunked layer, motion's among them.
+    let mut first = request(7, &out);
+    first.part = RunPart::Chunks(0..7);
+    author(&first).unwrap();
+    assert!(out.join("clips/motion.0000.usdc").exists());
+    let mut assemble = request(7, &out);
+    assemble.part = RunPart::Assemble;
+    let message = author(&assemble).unwrap_err().to_string();
+    assert!(message.contains(".0001.usdc: missing"), "{message}");
+    // Every other chunk, then the assembly goes through.
+    let mut rest = request(7, &out);
+    rest.part = RunPart::Chunks(7..usize::MAX);
+    author(&rest).unwrap();
+    std::fs::remove_file(out.join("clips/motion.0001.usdc")).unwrap();
+    let message = author(&assemble).unwrap_err().to_string();
+    assert!(message.contains("motion.0001.usdc: missing"), "{message}");
 }

@@ -13,6 +13,8 @@ use std::path::PathBuf;
 pub const EXIT_OK: i32 = 0;
 pub const EXIT_CHECK_FAILED: i32 = 1;
 pub const EXIT_INPUT: i32 = 2;
+/// Stopped by SIGINT/SIGTERM (128 + SIGINT, as a shell reports it).
+pub const EXIT_INTERRUPTED: i32 = 130;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -122,6 +124,11 @@ pub fn run(argv: Vec<String>) -> i32 {
     };
     match result {
         Ok(code) => code,
+        // The run stopped because of the interrupt: the handler reports it and exits.
+        Err(_) if fatigue_author::output::interrupted() => {
+            report_interrupt();
+            EXIT_INTERRUPTED
+        }
         Err(f) => {
             let mut lines = f.message.lines();
             eprintln!("fatigue-usd: error: {}", lines.next().unwrap_or(""));
@@ -133,15 +140,23 @@ pub fn run(argv: Vec<String>) -> i32 {
     }
 }
 
-/// On SIGINT/SIGTERM remove the staging folders, so an interrupted run leaves nothing
-/// half-written in --out, then exit 130 like a shell would.
+/// Said once, by whichever sees the interrupt through first: the run unwinding or the handler.
+fn report_interrupt() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| eprintln!("fatigue-usd: interrupted; nothing was written to --out"));
+}
+
+/// On SIGINT/SIGTERM stop the run and remove its staging folders, so an interrupted run
+/// leaves nothing half-written in --out, then exit 130 like a shell would.
 fn install_interrupt_cleanup() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let _ = ctrlc::set_handler(|| {
-            fatigue_author::output::remove_all_staging();
-            eprintln!("fatigue-usd: interrupted; nothing was written to --out");
-            std::process::exit(130);
+            // A chunk or layer takes well under a second; a run still computing (not
+            // writing) after this long has its folders removed from here.
+            fatigue_author::output::stop_and_remove_staging(std::time::Duration::from_secs(5));
+            report_interrupt();
+            std::process::exit(EXIT_INTERRUPTED);
         });
     });
 }

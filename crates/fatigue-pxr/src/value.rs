@@ -15,6 +15,7 @@ use glam::{DMat4, Quat, Vec2, Vec3};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList};
+use std::borrow::Cow;
 
 /// How numeric arrays are handed to Vt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,33 +30,46 @@ impl ArrayFill {
     /// The variable that forces the fallback (`numpy`), for comparisons and bisecting.
     pub const ENV: &'static str = "FATIGUE_USD_ARRAY_FILL";
 
-    /// InPlace when a probe array filled that way reads back right through pxr itself,
-    /// FromNumpy otherwise (or when FATIGUE_USD_ARRAY_FILL=numpy).
+    /// InPlace when, for every numeric array type, a small array filled that way equals
+    /// (by Vt's own `==`) the one `FromNumpy` makes from the same bytes; FromNumpy otherwise
+    /// (or when FATIGUE_USD_ARRAY_FILL=numpy). A pxr whose Vt exported no buffer for a type
+    /// would hand numpy's own copy to the fill, and this is where that shows.
     pub fn probe(pxr: &Pxr<'_>) -> ArrayFill {
         if std::env::var(Self::ENV).is_ok_and(|v| v == "numpy") {
             return ArrayFill::FromNumpy;
         }
-        let expected = [Vec3::new(1.5, -2.0, 3.25), Vec3::new(-0.125, 7.0, 1e-3)];
-        let reads_back = filled_in_place(pxr, "Vec3fArray", bytemuck::cast_slice(&expected), 2)
-            .and_then(|array| {
-                (0..expected.len())
-                    .map(|i| {
-                        let v = array.get_item(i)?;
-                        Ok(Vec3::new(
-                            v.get_item(0)?.extract()?,
-                            v.get_item(1)?.extract()?,
-                            v.get_item(2)?.extract()?,
-                        ))
-                    })
-                    .collect::<PyResult<Vec<Vec3>>>()
-                    .context(|| "reading the probe array".to_string())
-            });
-        match reads_back {
-            Ok(values) if values == expected => ArrayFill::InPlace,
-            _ => ArrayFill::FromNumpy,
+        let points = [Vec3::new(1.5, -2.0, 3.25), Vec3::new(-0.125, 7.0, 1e-3)];
+        let quats = [Quat::from_xyzw(0.1, 0.2, 0.3, 0.9), Quat::IDENTITY];
+        let matrices = [DMat4::from_translation(glam::DVec3::new(1.0, 2.0, 3.0))];
+        let probes = [
+            Value::Vec3fArray(&points),
+            Value::Half3Array(&points),
+            Value::QuatfArray(&quats),
+            Value::FloatArray(&[0.5, -3.0]),
+            Value::IntArray(&[7, -9]),
+            Value::Vec2fArray(&[Vec2::new(0.25, 4.0)]),
+            Value::Matrix4dArray(&matrices),
+        ];
+        let agrees = |value: &Value<'_>| -> Result<bool, PxrError> {
+            let Some((bytes, dtype, shape, vt_type)) = value.numeric_layout() else {
+                return Ok(false);
+            };
+            let filled = filled_in_place(pxr, vt_type, &bytes, shape[0])?;
+            let converted = from_numpy(pxr, vt_type, &bytes, dtype, &shape)?;
+            filled
+                .eq(&converted)
+                .context(|| format!("comparing the Vt.{vt_type} probes"))
+        };
+        if probes.iter().all(|v| agrees(v).unwrap_or(false)) {
+            ArrayFill::InPlace
+        } else {
+            ArrayFill::FromNumpy
         }
     }
 }
+
+/// A numeric array as bytes: (bytes, numpy dtype, numpy shape, Vt array type).
+type NumericLayout<'a> = (Cow<'a, [u8]>, &'static str, Vec<usize>, &'static str);
 
 /// A value for an attribute default or time sample, borrowed from Rust memory.
 #[derive(Debug, Clone, Copy)]
@@ -106,6 +120,68 @@ impl Value<'_> {
         }
     }
 
+    /// A numeric array's bytes as Vt stores them, with the numpy dtype and shape that view
+    /// them and the Vt array type; None for anything else.
+    fn numeric_layout(&self) -> Option<NumericLayout<'_>> {
+        let cast = |bytes: &[u8]| Cow::Owned(bytes.to_vec());
+        Some(match *self {
+            Value::FloatArray(v) => (
+                Cow::Borrowed(bytemuck::cast_slice(v)),
+                "float32",
+                vec![v.len()],
+                "FloatArray",
+            ),
+            Value::IntArray(v) => (
+                Cow::Borrowed(bytemuck::cast_slice(v)),
+                "int32",
+                vec![v.len()],
+                "IntArray",
+            ),
+            Value::Vec2fArray(v) => (
+                Cow::Borrowed(bytemuck::cast_slice(v)),
+                "float32",
+                vec![v.len(), 2],
+                "Vec2fArray",
+            ),
+            Value::Vec3fArray(v) => (
+                Cow::Borrowed(bytemuck::cast_slice(v)),
+                "float32",
+                vec![v.len(), 3],
+                "Vec3fArray",
+            ),
+            Value::QuatfArray(v) => (
+                Cow::Borrowed(bytemuck::cast_slice(v)),
+                "float32",
+                vec![v.len(), 4],
+                "QuatfArray",
+            ),
+            // UsdSkel scales are half3[]: converted on the way.
+            Value::Half3Array(v) => {
+                let bits: Vec<u16> = v
+                    .iter()
+                    .flat_map(|p| [p.x, p.y, p.z])
+                    .map(|x| half::f16::from_f32(x).to_bits())
+                    .collect();
+                (
+                    cast(bytemuck::cast_slice(&bits)),
+                    "float16",
+                    vec![v.len(), 3],
+                    "Vec3hArray",
+                )
+            }
+            Value::Matrix4dArray(v) => {
+                let flat: Vec<f64> = v.iter().flat_map(|m| m.to_cols_array()).collect();
+                (
+                    cast(bytemuck::cast_slice(&flat)),
+                    "float64",
+                    vec![v.len(), 4, 4],
+                    "Matrix4dArray",
+                )
+            }
+            _ => return None,
+        })
+    }
+
     /// Build the Python/Vt object.
     pub fn to_python<'py>(&self, pxr: &Pxr<'py>) -> Result<Bound<'py, PyAny>, PxrError> {
         let py = pxr.py;
@@ -140,65 +216,16 @@ impl Value<'_> {
                     .and_then(|c| c.call1(args))
                     .context(ctx)?
             }
-            Value::FloatArray(v) => vt_array(
-                pxr,
-                "FloatArray",
-                bytemuck::cast_slice(v),
-                "float32",
-                &[v.len()],
-            )?,
-            Value::IntArray(v) => vt_array(
-                pxr,
-                "IntArray",
-                bytemuck::cast_slice(v),
-                "int32",
-                &[v.len()],
-            )?,
-            Value::Vec2fArray(v) => vt_array(
-                pxr,
-                "Vec2fArray",
-                bytemuck::cast_slice(v),
-                "float32",
-                &[v.len(), 2],
-            )?,
-            Value::Vec3fArray(v) => vt_array(
-                pxr,
-                "Vec3fArray",
-                bytemuck::cast_slice(v),
-                "float32",
-                &[v.len(), 3],
-            )?,
-            Value::QuatfArray(v) => vt_array(
-                pxr,
-                "QuatfArray",
-                bytemuck::cast_slice(v),
-                "float32",
-                &[v.len(), 4],
-            )?,
-            Value::Half3Array(v) => {
-                let halves: Vec<half::f16> = v
-                    .iter()
-                    .flat_map(|p| [p.x, p.y, p.z])
-                    .map(half::f16::from_f32)
-                    .collect();
-                let bits: Vec<u16> = halves.iter().map(|h| h.to_bits()).collect();
-                vt_array(
-                    pxr,
-                    "Vec3hArray",
-                    bytemuck::cast_slice(&bits),
-                    "float16",
-                    &[v.len(), 3],
-                )?
-            }
-            Value::Matrix4dArray(v) => {
-                let flat: Vec<f64> = v.iter().flat_map(|m| m.to_cols_array()).collect();
-                vt_array(
-                    pxr,
-                    "Matrix4dArray",
-                    bytemuck::cast_slice(&flat),
-                    "float64",
-                    &[v.len(), 4, 4],
-                )?
+            Value::FloatArray(_)
+            | Value::IntArray(_)
+            | Value::Vec2fArray(_)
+            | Value::Vec3fArray(_)
+            | Value::QuatfArray(_)
+            | Value::Half3Array(_)
+            | Value::Matrix4dArray(_) => {
+                let (bytes, dtype, shape, vt_type) =
+                    self.numeric_layout().expect("a numeric array");
+                vt_array(pxr, vt_type, &bytes, dtype, &shape)?
             }
             Value::TokenArray(v) => string_array(pxr, "TokenArray", v)?,
             Value::StringArray(v) => string_array(pxr, "StringArray", v)?,

@@ -217,6 +217,9 @@ const EKG_BLOCK_S: f64 = 300.0;
 /// threshold learning (its first beats) fall in the margins.
 const EKG_BLOCK_MARGIN_S: f64 = 15.0;
 
+/// Two detections closer than this are one beat (the detector's own refractory period).
+const SEAM_S: f64 = 0.2;
+
 /// R peaks (sample indices at the conditioning rate, ascending) and each one's QRS amplitude,
 /// one block at a time, with that rate.
 fn ekg_beats(
@@ -252,24 +255,35 @@ fn ekg_beats(
         let (cleaned, rate) = ekg::clean(&samples[lo..hi], rate_hz, options);
         work_rate = rate;
         let offset = lo / factor;
-        let core = (core_start / factor)..core_end.div_ceil(factor);
+        // Each block keeps the beats of its core widened by one refractory period on both
+        // sides, so a beat on a seam that the two blocks place a sample apart (on either side
+        // of it) is kept by at least one; the seam merge below keeps it once.
+        let reach = (SEAM_S * rate) as usize;
+        let core = ((core_start / factor).saturating_sub(reach))..core_end.div_ceil(factor) + reach;
         let kept: Vec<usize> = ekg::peaks(&cleaned, rate)
             .into_iter()
             .filter(|p| core.contains(&(offset + p)))
             .collect();
         let kept_amplitudes = ekg::qrs_amplitudes(&cleaned, &kept, rate);
+        let previous_blocks = peaks.len();
         for (p, a) in kept.into_iter().zip(kept_amplitudes) {
-            // A beat on a seam seen by both blocks a sample apart counts once (the detector's
-            // own refractory period is 200 ms).
+            let at = offset + p;
             match peaks.last() {
-                Some(&last) if (offset + p - last) as f64 / rate < 0.2 => {
+                // Behind what the earlier blocks found: already theirs.
+                Some(&last) if at <= last => {}
+                // The same beat seen by the block before: keep the stronger placement.
+                Some(&last)
+                    if peaks.len() == previous_blocks
+                        && previous_blocks > 0
+                        && ((at - last) as f64) < SEAM_S * rate =>
+                {
                     if a > *amplitudes.last().unwrap_or(&0.0) {
-                        *peaks.last_mut().expect("checked") = offset + p;
+                        *peaks.last_mut().expect("checked") = at;
                         *amplitudes.last_mut().expect("checked") = a;
                     }
                 }
                 _ => {
-                    peaks.push(offset + p);
+                    peaks.push(at);
                     amplitudes.push(a);
                 }
             }

@@ -80,25 +80,15 @@ pub fn write(
             },
             Value::TokenArray(&animation.joints),
         )?;
-        if static_pose {
-            layer.set_default(
-                pxr,
-                &anim,
-                "translations",
-                Value::Vec3fArray(&animation.translations[0]),
-            )?;
-            layer.set_default(
-                pxr,
-                &anim,
-                "rotations",
-                Value::QuatfArray(&animation.rotations[0]),
-            )?;
-            layer.set_default(
-                pxr,
-                &anim,
-                "scales",
-                Value::Half3Array(&animation.scales[0]),
-            )?;
+        if let (true, Some(t), Some(r), Some(sc)) = (
+            static_pose,
+            animation.translations.first(),
+            animation.rotations.first(),
+            animation.scales.first(),
+        ) {
+            layer.set_default(pxr, &anim, "translations", Value::Vec3fArray(t))?;
+            layer.set_default(pxr, &anim, "rotations", Value::QuatfArray(r))?;
+            layer.set_default(pxr, &anim, "scales", Value::Half3Array(sc))?;
         }
         bind(pxr, layer, skel_root, &anim)
     };
