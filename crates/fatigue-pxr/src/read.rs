@@ -148,6 +148,22 @@ fn get<'py>(m: &Modules<'py>, attr: &Bound<'py, PyAny>) -> PyResult<Option<Bound
     Ok(if v.is_none() { None } else { Some(v) })
 }
 
+/// The prim's local-to-world transform at the default time.
+fn world_transform_of(
+    pxr: &Pxr<'_>,
+    m: &Modules<'_>,
+    prim: &Bound<'_, PyAny>,
+    ctx: impl Fn() -> String,
+) -> Result<DMat4, PxrError> {
+    let w = m
+        .geom
+        .getattr("Xformable")
+        .and_then(|c| c.call1((prim,)))
+        .and_then(|x| x.call_method1("ComputeLocalToWorldTransform", (&m.default_time,)))
+        .context(ctx)?;
+    read_matrix(pxr, &w)
+}
+
 fn read_mesh(
     pxr: &Pxr<'_>,
     m: &Modules<'_>,
@@ -209,17 +225,7 @@ fn read_mesh(
         None => None,
     };
     let uv = read_uv(pxr, m, prim).context(ctx)?;
-    let world_transform = {
-        let x = m
-            .geom
-            .getattr("Xformable")
-            .and_then(|c| c.call1((prim,)))
-            .context(ctx)?;
-        let w = x
-            .call_method1("ComputeLocalToWorldTransform", (&m.default_time,))
-            .context(ctx)?;
-        read_matrix(pxr, &w)?
-    };
+    let world_transform = world_transform_of(pxr, m, prim, ctx)?;
     let subsets = read_subsets(pxr, m, prim).context(ctx)?;
     let skinning = read_skinning(pxr, m, prim).context(ctx)?;
     let blend_shapes = read_blend_shapes(pxr, m, prim).context(ctx)?;
@@ -503,15 +509,7 @@ fn read_skeleton(
             ),
         });
     }
-    let x = m
-        .geom
-        .getattr("Xformable")
-        .and_then(|c| c.call1((prim,)))
-        .context(ctx)?;
-    let w = x
-        .call_method1("ComputeLocalToWorldTransform", (&m.default_time,))
-        .context(ctx)?;
-    let world_transform = read_matrix(pxr, &w)?;
+    let world_transform = world_transform_of(pxr, m, prim, ctx)?;
     Ok(Skeleton {
         path,
         joints,

@@ -235,8 +235,8 @@ fn ekg_beats(
     let mut peaks: Vec<usize> = Vec::new();
     let mut amplitudes: Vec<f64> = Vec::new();
     let mut work_rate = rate_hz / factor as f64;
+    let whole = samples.len() <= block + margin;
     for core_start in (0..samples.len()).step_by(block) {
-        let whole = samples.len() <= block + margin;
         let lo = if whole {
             0
         } else {

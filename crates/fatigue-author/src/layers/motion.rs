@@ -58,14 +58,10 @@ pub fn write(
     let anim = animation_path(skel_root);
     let frames = animation.frame_count();
     let static_pose = frames <= 1;
-    let plan = if static_pose {
-        // One pose: defaults in the layer itself, nothing to chunk.
-        ClipPlan {
-            chunk_frames: 0,
-            ..plan.clone()
-        }
-    } else {
-        plan.clone()
+    // One pose: defaults in the layer itself, nothing to chunk.
+    let plan = ClipPlan {
+        chunk_frames: if static_pose { 0 } else { plan.chunk_frames },
+        ..plan.clone()
     };
     let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
         declare(pxr, layer, &anim, Specifier::Def)?;
