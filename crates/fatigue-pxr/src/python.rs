@@ -40,10 +40,7 @@ impl<'py> Pxr<'py> {
                     np,
                     array_fill: crate::value::ArrayFill::FromNumpy,
                 };
-                // One probe a process: every attach sees the same pxr.
-                static ARRAY_FILL: std::sync::OnceLock<crate::value::ArrayFill> =
-                    std::sync::OnceLock::new();
-                pxr.array_fill = *ARRAY_FILL.get_or_init(|| crate::value::ArrayFill::probe(&pxr));
+                pxr.array_fill = crate::value::ArrayFill::probe(&pxr);
                 Ok(pxr)
             }
             (sdf, usd, vt, np) => {
