@@ -1,9 +1,9 @@
 //! The author benchmark: a whole take through `fatigue_author::pipeline::author`, the same
 //! code `fatigue-usd author`/`demo` run, onto a procedural character.
 //!
-//! Inputs are built before the clock starts (the character asset is written to disk, the
-//! capture synthesized in memory): what is timed is the author run itself, reading the
-//! base, conditioning the signals, the physiology, the geometry and every layer.
+//! Inputs are built before the clock starts (the character asset and the synthesized
+//! capture are written to disk): what is timed is the author run itself, reading the base
+//! and the capture, conditioning the signals, the physiology, the geometry and every layer.
 //!
 //! Where the time goes, without touching the pipeline: each layer is saved (to a staging
 //! folder, then renamed, which keeps the mtime) in a fixed order, so the gaps between the
@@ -51,7 +51,7 @@ const MOCAP_START_S: f64 = 1.0;
 fn layer_includes(name: &str) -> &'static str {
     match name {
         "state.usda" => {
-            "reading the base, signal conditioning, physiology, regions, then the FatigueAPI state"
+            "reading the base and the capture, signal conditioning, physiology, regions, then the FatigueAPI state"
         }
         "face.usda" => "face shapes and weights",
         "skin.usdc" => "region masks, flush and sweat primvars",
@@ -183,12 +183,14 @@ fn take_request(args: &AuthorArgs, base: PathBuf) -> Result<AuthorRequest, Strin
         cooldown_s: synth.cooldown_s,
         ..MotionOptions::default()
     };
-    let label = format!("synthetic capture (seed {}, {:.0} s)", args.seed, capture_s);
+    // On disk, as a farm run reads it: the pipeline conditions a capture file as it reads
+    // it, so the take's memory does not hold the recording.
+    let capture_path = args.out.join("capture.csv");
+    fatigue_signals::csv_format::write_capture(&capture, &capture_path)
+        .map_err(|e| e.to_string())?;
+    drop(capture);
     let mut request = AuthorRequest::new(
-        CaptureInput::InMemory {
-            capture: Box::new(capture),
-            label,
-        },
+        CaptureInput::File(capture_path),
         base,
         args.out.join("shot"),
     );

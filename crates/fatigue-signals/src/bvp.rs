@@ -15,11 +15,16 @@ use crate::spectral_rate::{self, Motion};
 /// are decimated by an integer factor first; wrist devices (E4: 64 Hz) are used as they come.
 pub const WORK_RATE_HZ: f64 = 128.0;
 
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+pub fn decimation_factor(rate_hz: f64) -> usize {
+    (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
+}
+
 /// Decimation to at most [`WORK_RATE_HZ`], then a zero-phase 0.5-8 Hz band-pass (Butterworth,
 /// order 2 each side): keeps the pulse and its dicrotic notch, drops drift and sensor noise.
 /// Returns the signal and its rate.
 pub fn clean(signal: &[f64], rate_hz: f64) -> (Vec<f64>, f64) {
-    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let factor = decimation_factor(rate_hz);
     if factor > 1 {
         let rate = rate_hz / factor as f64;
         let reduced = decimate(signal, factor, rate_hz);

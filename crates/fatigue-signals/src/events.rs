@@ -6,18 +6,57 @@ use crate::capture::Channel;
 /// samples around it), on the capture's time base. A line already high at the start does not
 /// count: the take starts when the line is raised.
 pub fn rising_edge(ttl: &Channel, threshold_v: f64) -> Option<f64> {
-    let x = &ttl.samples;
-    (1..x.len())
-        .find(|&i| {
-            x[i - 1].is_finite()
-                && x[i].is_finite()
-                && x[i - 1] < threshold_v
-                && x[i] >= threshold_v
-        })
-        .map(|i| {
-            let frac = (threshold_v - x[i - 1]) / (x[i] - x[i - 1]);
-            ttl.time_of(i - 1) + frac / ttl.rate_hz
-        })
+    let mut edge = RisingEdge::new(threshold_v);
+    for &v in &ttl.samples {
+        if edge.push(v) {
+            break;
+        }
+    }
+    edge.time_s(ttl.start_s, ttl.rate_hz)
+}
+
+/// [`rising_edge`] as the samples arrive, so a reader need not keep the TTL line.
+#[derive(Debug, Clone)]
+pub struct RisingEdge {
+    threshold_v: f64,
+    previous: Option<f64>,
+    seen: usize,
+    /// Sample index before the crossing, and the fraction of a step past it.
+    found: Option<(usize, f64)>,
+}
+
+impl RisingEdge {
+    pub fn new(threshold_v: f64) -> Self {
+        RisingEdge {
+            threshold_v,
+            previous: None,
+            seen: 0,
+            found: None,
+        }
+    }
+
+    /// The next sample; true once the edge is found (later samples change nothing).
+    pub fn push(&mut self, v: f64) -> bool {
+        if self.found.is_some() {
+            return true;
+        }
+        if let Some(p) = self.previous {
+            if p.is_finite() && v.is_finite() && p < self.threshold_v && v >= self.threshold_v {
+                let frac = (self.threshold_v - p) / (v - p);
+                self.found = Some((self.seen - 1, frac));
+                return true;
+            }
+        }
+        self.previous = Some(v);
+        self.seen += 1;
+        false
+    }
+
+    /// The edge's time for a line sampled at `rate_hz` from `start_s`.
+    pub fn time_s(&self, start_s: f64, rate_hz: f64) -> Option<f64> {
+        self.found
+            .map(|(i, frac)| start_s + i as f64 / rate_hz + frac / rate_hz)
+    }
 }
 
 #[cfg(test)]

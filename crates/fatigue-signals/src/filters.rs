@@ -199,8 +199,9 @@ pub fn moving_average(signal: &[f64], window: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Input samples a block of [`decimate`] covers (8 MB of f64), margins aside.
-const DECIMATE_BLOCK_INPUT: usize = 1 << 20;
+/// Input samples a block of [`decimate`] covers (2 MB of f64), margins aside: a streaming
+/// reader holds one such block per channel it decimates.
+const DECIMATE_BLOCK_INPUT: usize = 1 << 18;
 /// Output samples filtered past each end of a block's core and dropped: 128 output samples
 /// are 51 periods of the low-pass cutoff, long after its edge transient has died away.
 const DECIMATE_MARGIN: usize = 128;
@@ -209,39 +210,130 @@ const DECIMATE_MARGIN: usize = 128;
 /// every `factor`-th sample. A long signal is filtered a block at a time, so an hour at
 /// 2048 Hz never needs a full-rate copy; blocks sample the same instants as one pass would.
 pub fn decimate(signal: &[f64], factor: usize, rate_hz: f64) -> Vec<f64> {
-    let block = (DECIMATE_BLOCK_INPUT / factor.max(1)).max(4 * DECIMATE_MARGIN);
-    decimate_in_blocks(signal, factor, rate_hz, block)
+    let mut decimator = Decimator::new(factor, rate_hz);
+    // In pieces, so the decimator's buffer stays one block long.
+    for piece in signal.chunks(DECIMATE_BLOCK_INPUT) {
+        decimator.push(piece);
+    }
+    decimator.finish()
 }
 
-/// [`decimate`] keeping `block` output samples of each filtered block.
-fn decimate_in_blocks(signal: &[f64], factor: usize, rate_hz: f64, block: usize) -> Vec<f64> {
-    if factor <= 1 {
-        return signal.to_vec();
+/// [`decimate`] as the samples arrive: a reader can decimate a channel while it reads it,
+/// and never hold the channel at its recorded rate. It filters the same blocks as
+/// [`decimate`], each once its window (core and both margins) has arrived, so the two give
+/// the same samples.
+#[derive(Debug, Clone)]
+pub struct Decimator {
+    factor: usize,
+    sos: Vec<Section>,
+    /// Output samples in each block's core.
+    block: usize,
+    /// Input samples from `buffer_start` on, not yet needed by no block.
+    buffer: Vec<f64>,
+    buffer_start: usize,
+    received: usize,
+    /// Output index where the next block's core starts.
+    next_core: usize,
+    /// `received` at which the next block can be filtered.
+    ready_at: usize,
+    out: Vec<f64>,
+}
+
+impl Decimator {
+    pub fn new(factor: usize, rate_hz: f64) -> Self {
+        let block = (DECIMATE_BLOCK_INPUT / factor.max(1)).max(4 * DECIMATE_MARGIN);
+        Self::with_block(factor, rate_hz, block)
     }
-    let new_rate = rate_hz / factor as f64;
-    let sos = butterworth(4, 0.4 * new_rate, rate_hz, Pass::Low);
-    let n_out = signal.len().div_ceil(factor);
-    if n_out <= block + 2 * DECIMATE_MARGIN {
-        let smooth = sosfiltfilt(&sos, signal);
-        return smooth.into_iter().step_by(factor).collect();
+
+    fn with_block(factor: usize, rate_hz: f64, block: usize) -> Self {
+        let factor = factor.max(1);
+        let sos = if factor > 1 {
+            butterworth(4, 0.4 * rate_hz / factor as f64, rate_hz, Pass::Low)
+        } else {
+            Vec::new()
+        };
+        // The first block waits until the signal is known to be longer than one filtering
+        // pass covers: a short signal is filtered whole, in `finish`.
+        let ready_at = (block + 2 * DECIMATE_MARGIN) * factor + 1;
+        Decimator {
+            factor,
+            sos,
+            block,
+            buffer: Vec::new(),
+            buffer_start: 0,
+            received: 0,
+            next_core: 0,
+            ready_at,
+            out: Vec::new(),
+        }
     }
-    let mut out = Vec::with_capacity(n_out);
-    for core in (0..n_out).step_by(block) {
+
+    /// The next samples of the signal.
+    pub fn push(&mut self, samples: &[f64]) {
+        if self.factor == 1 {
+            self.out.extend_from_slice(samples);
+            return;
+        }
+        let mut rest = samples;
+        while !rest.is_empty() {
+            // Up to the moment the next block can be filtered, so the buffer stays a window long.
+            let take = (self.ready_at - self.received).min(rest.len());
+            self.buffer.extend_from_slice(&rest[..take]);
+            self.received += take;
+            rest = &rest[take..];
+            if self.received >= self.ready_at {
+                let last = self.next_core + self.block + DECIMATE_MARGIN;
+                self.filter_block(last);
+            }
+        }
+    }
+
+    /// One sample; see [`Decimator::push`].
+    pub fn push_one(&mut self, sample: f64) {
+        self.push(std::slice::from_ref(&sample));
+    }
+
+    /// The decimated signal, `ceil(len / factor)` samples.
+    pub fn finish(mut self) -> Vec<f64> {
+        if self.factor == 1 {
+            return self.out;
+        }
+        let n_out = self.received.div_ceil(self.factor);
+        if self.next_core == 0 && n_out <= self.block + 2 * DECIMATE_MARGIN {
+            let smooth = sosfiltfilt(&self.sos, &self.buffer);
+            return smooth.into_iter().step_by(self.factor).collect();
+        }
+        while self.next_core < n_out {
+            let last = (self.next_core + self.block + DECIMATE_MARGIN).min(n_out);
+            self.filter_block(last);
+        }
+        self.out
+    }
+
+    /// Filter the window of the block whose core starts at `next_core` and ends its window
+    /// at output sample `last`, keep the core, and drop the input no later block needs.
+    fn filter_block(&mut self, last: usize) {
+        let (core, factor) = (self.next_core, self.factor);
         let first = core.saturating_sub(DECIMATE_MARGIN);
-        let last = (core + block + DECIMATE_MARGIN).min(n_out);
-        let smooth = sosfiltfilt(
-            &sos,
-            &signal[first * factor..(last * factor).min(signal.len())],
-        );
-        out.extend(
+        let from = first * factor - self.buffer_start;
+        let to = (last * factor).min(self.received) - self.buffer_start;
+        let smooth = sosfiltfilt(&self.sos, &self.buffer[from..to]);
+        self.out.extend(
             smooth
                 .into_iter()
                 .step_by(factor)
                 .skip(core - first)
-                .take(block.min(n_out - core)),
+                .take(self.block.min(last - core)),
         );
+        self.next_core = core + self.block;
+        let keep_from = (self.next_core - DECIMATE_MARGIN) * factor;
+        let drop = keep_from
+            .saturating_sub(self.buffer_start)
+            .min(self.buffer.len());
+        self.buffer.drain(..drop);
+        self.buffer_start += drop;
+        self.ready_at = (self.next_core + self.block + DECIMATE_MARGIN) * factor;
     }
-    out
 }
 
 /// Median of a slice (NaN-free input expected); 0 for an empty slice.
@@ -323,6 +415,21 @@ pub fn remove_mains(signal: &[f64], rate_hz: f64, mains_hz: f64) -> Vec<f64> {
 mod tests {
     use super::*;
 
+    /// [`decimate`] with `block` output samples a block, fed `piece` samples at a time.
+    fn decimate_in_blocks(
+        x: &[f64],
+        factor: usize,
+        rate: f64,
+        block: usize,
+        piece: usize,
+    ) -> Vec<f64> {
+        let mut decimator = Decimator::with_block(factor, rate, block);
+        for p in x.chunks(piece) {
+            decimator.push(p);
+        }
+        decimator.finish()
+    }
+
     #[test]
     fn decimating_in_blocks_equals_one_pass() {
         // 20 blocks of 1000 output samples (and a short last one) against one pass.
@@ -335,8 +442,9 @@ mod tests {
                     + 0.1 * ((i * 7919) % 101) as f64 / 101.0
             })
             .collect();
-        let whole = decimate_in_blocks(&x, 8, rate, usize::MAX / 2);
-        let blocks = decimate_in_blocks(&x, 8, rate, 1000);
+        let sos = butterworth(4, 0.4 * rate / 8.0, rate, Pass::Low);
+        let whole: Vec<f64> = sosfiltfilt(&sos, &x).into_iter().step_by(8).collect();
+        let blocks = decimate_in_blocks(&x, 8, rate, 1000, x.len());
         assert_eq!(whole.len(), x.len().div_ceil(8));
         assert_eq!(blocks.len(), whole.len());
         let worst = whole
@@ -345,6 +453,44 @@ mod tests {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         assert!(worst < 1e-9, "worst difference {worst}");
+    }
+
+    #[test]
+    fn decimating_as_samples_arrive_equals_decimating_at_once() {
+        let rate = 2048.0;
+        let x: Vec<f64> = (0..12_345 * 4 + 1)
+            .map(|i| (i as f64 * 0.013).sin() + 0.2 * ((i * 7919) % 97) as f64 / 97.0)
+            .collect();
+        for block in [600, 2000, 100_000] {
+            let at_once = decimate_in_blocks(&x, 4, rate, block, x.len());
+            for piece in [1, 7, 1000, 4096] {
+                let arriving = decimate_in_blocks(&x, 4, rate, block, piece);
+                assert_eq!(arriving, at_once, "block {block}, pieces of {piece}");
+            }
+        }
+        // Lengths around the one-pass limit and around block ends.
+        for len in [
+            1,
+            7,
+            2000,
+            4 * (600 + 256),
+            4 * (600 + 256) + 1,
+            4 * 1200 - 1,
+            4 * 1200 + 3,
+        ] {
+            let y = &x[..len];
+            let at_once = decimate_in_blocks(y, 4, rate, 600, len);
+            assert_eq!(at_once.len(), len.div_ceil(4), "length {len}");
+            assert_eq!(
+                decimate_in_blocks(y, 4, rate, 600, 13),
+                at_once,
+                "length {len}"
+            );
+        }
+        assert_eq!(
+            decimate_in_blocks(&x[..10], 1, rate, 600, 3),
+            x[..10].to_vec()
+        );
     }
 
     fn gain_at(sos: &[Section], freq: f64, rate: f64) -> f64 {

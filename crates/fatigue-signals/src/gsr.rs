@@ -19,10 +19,15 @@ pub fn active_glands(conductance_us: f64) -> f64 {
     ((conductance_us - NON_GLAND_CONDUCTANCE_US) / GLAND_CONDUCTANCE_US).max(0.0)
 }
 
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+pub fn decimation_factor(rate_hz: f64) -> usize {
+    (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
+}
+
 /// Decimate to about 16 Hz and low-pass at 3 Hz (Butterworth 4, zero-phase). Returns the signal
 /// and its rate.
 pub fn clean(signal: &[f64], rate_hz: f64) -> (Vec<f64>, f64) {
-    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let factor = decimation_factor(rate_hz);
     let reduced = decimate(signal, factor, rate_hz);
     let rate = rate_hz / factor as f64;
     let cleaned = if rate > 8.0 {

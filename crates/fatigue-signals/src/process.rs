@@ -4,8 +4,9 @@ use crate::capture::{Capture, Channel, EventKind, Role};
 use crate::error::SignalError;
 use crate::features::{EkgFeatures, Features};
 use crate::options::ProcessOptions;
-use crate::quality::{self, Unusable};
-use crate::{bvp, ekg, events, filters, gsr, resp, spectral_rate, temp};
+use crate::prepare::{PreparedCapture, PreparedChannel};
+use crate::quality::Unusable;
+use crate::{bvp, ekg, filters, gsr, resp, spectral_rate, temp};
 
 /// What one channel's conditioning gives: features or why there are none, and warnings.
 struct Outcome<T> {
@@ -13,27 +14,23 @@ struct Outcome<T> {
     warnings: Vec<String>,
 }
 
-/// Repair a channel and run `f` on it; an unusable channel becomes a warning, not an error, so
+/// Run `f` on a prepared channel; an unusable channel becomes a warning, not an error, so
 /// the rest of the capture still yields features.
-fn run<T>(
-    channel: Option<&Channel>,
-    min_seconds: f64,
-    f: impl FnOnce(&Channel, &[f64]) -> T,
-) -> Outcome<T> {
-    let Some(channel) = channel else {
+fn run<T>(prepared: Option<&PreparedChannel>, f: impl FnOnce(&Channel) -> T) -> Outcome<T> {
+    let Some(prepared) = prepared else {
         return Outcome {
             features: None,
             warnings: Vec::new(),
         };
     };
-    match quality::repair(channel, min_seconds) {
-        Ok(repaired) => Outcome {
-            features: Some(f(channel, &repaired.samples)),
-            warnings: repaired.warnings,
+    match &prepared.repair {
+        Ok(warnings) => Outcome {
+            features: Some(f(&prepared.channel)),
+            warnings: warnings.clone(),
         },
         Err(why) => Outcome {
             features: None,
-            warnings: vec![unusable_warning(channel, &why)],
+            warnings: vec![unusable_warning(&prepared.channel, why)],
         },
     }
 }
@@ -42,14 +39,11 @@ fn unusable_warning(channel: &Channel, why: &Unusable) -> String {
     format!("channel '{}': {why}; skipped", channel.name)
 }
 
-/// Accelerometer axes (Other channels named `acc...`, as the E4 reader keeps ACC.csv) as motion
-/// references for the pulse channel, their start relative to its start. Axes with gaps are left
-/// out: the tracker needs them whole.
-fn motion_for<'a>(capture: &'a Capture, pulse: &Channel) -> Vec<spectral_rate::Motion<'a>> {
-    capture
-        .channels
+/// Accelerometer axes as motion references for the pulse channel, their start relative to
+/// its start. Axes with gaps are left out: the tracker needs them whole.
+fn motion_for<'a>(motion: &'a [Channel], pulse: &Channel) -> Vec<spectral_rate::Motion<'a>> {
+    motion
         .iter()
-        .filter(|c| c.role == Role::Other && c.name.to_ascii_lowercase().starts_with("acc"))
         .filter(|c| c.samples.iter().all(|v| v.is_finite()))
         .map(|c| spectral_rate::Motion {
             samples: &c.samples,
@@ -61,90 +55,58 @@ fn motion_for<'a>(capture: &'a Capture, pulse: &Channel) -> Vec<spectral_rate::M
 
 /// Every feature for every conditioned channel. Fails only when no channel is usable.
 pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, SignalError> {
-    let ekg_channel = match &options.ekg_channel {
-        Some(name) => Some(
-            capture
-                .channels
-                .iter()
-                .find(|c| &c.name == name)
-                .ok_or_else(|| SignalError::Invalid {
-                    path: capture.source.clone(),
-                    message: format!(
-                        "no channel named '{name}' (channels: {})",
-                        capture
-                            .channels
-                            .iter()
-                            .map(|c| c.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                })?,
-        ),
-        None => capture.channel(Role::Ekg),
-    };
+    process_prepared(&PreparedCapture::from_capture(capture, options)?, options)
+}
+
+/// [`process`] for a capture already prepared (repaired and at work rates), as a streaming
+/// reader gives it.
+pub fn process_prepared(
+    capture: &PreparedCapture,
+    options: &ProcessOptions,
+) -> Result<Features, SignalError> {
     let exercise_s = options.exercise_s.or_else(|| {
         let start = capture.event(EventKind::ExerciseStart)?.time_s;
         let end = capture
             .event(EventKind::ExerciseEnd)
-            .map_or(capture.end_s(), |e| e.time_s);
+            .map_or(capture.end_s, |e| e.time_s);
         Some((start, end))
     });
-    let ekg_rate_ok =
-        ekg_channel.is_none_or(|c| c.rate_hz >= 2.0 * options.ekg_band_hz.1.min(25.0) + 1.0);
-    if !ekg_rate_ok {
-        let c = ekg_channel.expect("checked above");
-        return Err(SignalError::Channel {
-            path: capture.source.clone(),
-            channel: c.name.clone(),
-            message: format!(
-                "{} Hz is too slow for QRS detection (needs at least 51 Hz)",
-                c.rate_hz
-            ),
-        });
-    }
-    // Each channel's conditioning holds a dozen full-rate intermediates; run them side
-    // by side only while that stays small, so an hour-long capture keeps memory bounded.
-    let parallel = capture
-        .channels
-        .iter()
-        .map(|c| c.samples.len())
-        .sum::<usize>()
-        <= PARALLEL_SAMPLE_LIMIT;
-    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = maybe_join(
-        parallel,
+    let ((ekg_out, bvp_out), ((gsr_out, resp_out), temp_out)) = rayon::join(
         || {
-            maybe_join(
-                parallel,
-                || run(ekg_channel, 2.0, |c, x| ekg_features(c, x, options)),
+            rayon::join(
+                || run(capture.channel(Role::Ekg), |c| ekg_features(c, options)),
                 || {
-                    run(capture.channel(Role::Bvp), 3.0, |c, x| {
-                        bvp::process_with_motion(x, c.rate_hz, c.start_s, &motion_for(capture, c))
+                    run(capture.channel(Role::Bvp), |c| {
+                        bvp::process_with_motion(
+                            &c.samples,
+                            c.rate_hz,
+                            c.start_s,
+                            &motion_for(&capture.motion, c),
+                        )
                     })
                 },
             )
         },
         || {
-            maybe_join(
-                parallel,
+            rayon::join(
                 || {
-                    maybe_join(
-                        parallel,
+                    rayon::join(
                         || {
-                            run(capture.channel(Role::Gsr), 2.0, |c, x| {
-                                gsr::process(x, c.rate_hz, c.start_s)
+                            run(capture.channel(Role::Gsr), |c| {
+                                gsr::process(&c.samples, c.rate_hz, c.start_s)
                             })
                         },
                         || {
-                            run(capture.channel(Role::Resp), 5.0, |c, x| {
-                                resp::process(x, c.rate_hz, c.start_s)
+                            run(capture.channel(Role::Resp), |c| {
+                                resp::process(&c.samples, c.rate_hz, c.start_s)
                             })
                         },
                     )
                 },
                 || {
-                    run(capture.channel(Role::Temp), 1.0, |c, x| {
+                    run(capture.channel(Role::Temp), |c| {
                         temp::process(
-                            x,
+                            &c.samples,
                             c.rate_hz,
                             c.start_s,
                             exercise_s.map(|e| e.0),
@@ -166,21 +128,14 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
         warnings.extend(w);
     }
     let features = Features {
-        duration_s: capture.end_s(),
+        duration_s: capture.end_s,
         ekg: ekg_out.features,
         bvp: bvp_out.features,
         gsr: gsr_out.features,
         resp: resp_out.features,
         temp: temp_out.features,
         exercise_s,
-        mocap_start_s: capture
-            .event(EventKind::MocapStart)
-            .map(|e| e.time_s)
-            .or_else(|| {
-                capture
-                    .channel(Role::Ttl)
-                    .and_then(|t| events::rising_edge(t, options.ttl_threshold_v))
-            }),
+        mocap_start_s: capture.event(EventKind::MocapStart).map(|e| e.time_s),
         warnings,
     };
     let conditioned = [
@@ -190,17 +145,13 @@ pub fn process(capture: &Capture, options: &ProcessOptions) -> Result<Features, 
         features.resp.is_some(),
         features.temp.is_some(),
     ];
-    let has_conditionable = capture
-        .channels
-        .iter()
-        .any(|c| !matches!(c.role, Role::Other | Role::Ttl));
-    if !conditioned.iter().any(|c| *c) && has_conditionable {
+    if !conditioned.iter().any(|c| *c) && capture.has_conditionable {
         return Err(SignalError::Invalid {
             path: capture.source.clone(),
             message: format!("nothing usable left: {}", features.warnings.join("; ")),
         });
     }
-    if !has_conditionable {
+    if !capture.has_conditionable {
         return Err(SignalError::Invalid {
             path: capture.source.clone(),
             message: "no EKG, BVP, GSR, respiration or temperature channel".into(),
@@ -295,8 +246,9 @@ fn ekg_beats(
     (peaks, amplitudes, work_rate)
 }
 
-fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) -> EkgFeatures {
-    let (found, found_amplitudes, rate) = ekg_beats(samples, channel.rate_hz, options, EKG_BLOCK_S);
+fn ekg_features(channel: &Channel, options: &ProcessOptions) -> EkgFeatures {
+    let (found, found_amplitudes, rate) =
+        ekg_beats(&channel.samples, channel.rate_hz, options, EKG_BLOCK_S);
     let series = ekg::rate(&found, rate);
     // `rate` drops extra beats: keep the amplitudes of the beats it kept.
     let mut amplitude_of = found.iter().zip(&found_amplitudes);
@@ -328,24 +280,6 @@ fn ekg_features(channel: &Channel, samples: &[f64], options: &ProcessOptions) ->
             &ok_hr
         }),
         hr_bpm: series.hr_bpm,
-    }
-}
-
-/// Above this many samples in all (about 13 minutes of five channels at 2048 Hz) channels
-/// are conditioned one after another: measured at 60 minutes, five at once peaked near
-/// 850 MB of intermediates (benches/RESULTS.md).
-const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
-
-/// `rayon::join` when `parallel`, else the two calls in order (same results either way).
-fn maybe_join<A: Send, B: Send>(
-    parallel: bool,
-    a: impl FnOnce() -> A + Send,
-    b: impl FnOnce() -> B + Send,
-) -> (A, B) {
-    if parallel {
-        rayon::join(a, b)
-    } else {
-        (a(), b())
     }
 }
 

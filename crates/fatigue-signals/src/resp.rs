@@ -10,10 +10,15 @@ use crate::filters::{self, bandpass, decimate, sosfiltfilt_padded};
 
 const WORK_RATE_HZ: f64 = 25.0;
 
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+pub fn decimation_factor(rate_hz: f64) -> usize {
+    (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
+}
+
 /// Decimate to about 25 Hz and band-pass 0.05-1.5 Hz (Butterworth 2 each side, zero-phase):
 /// 1.5 Hz leaves room above 60 breaths a minute. Returns the signal and its rate.
 pub fn clean(signal: &[f64], rate_hz: f64) -> (Vec<f64>, f64) {
-    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let factor = decimation_factor(rate_hz);
     let reduced = decimate(signal, factor, rate_hz);
     let rate = rate_hz / factor as f64;
     // Extend by 20 s (the 0.05 Hz high-pass's settling time) so the first and last breaths stay.

@@ -5,10 +5,15 @@ use crate::filters::{self, butterworth, decimate, sosfiltfilt, Pass};
 
 const WORK_RATE_HZ: f64 = 4.0;
 
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+pub fn decimation_factor(rate_hz: f64) -> usize {
+    (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
+}
+
 /// Decimate to about 4 Hz and low-pass at 0.1 Hz (Butterworth 2, zero-phase): skin temperature
 /// moves over tens of seconds; faster wiggles are sensor noise.
 pub fn clean(signal: &[f64], rate_hz: f64) -> (Vec<f64>, f64) {
-    let factor = (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize;
+    let factor = decimation_factor(rate_hz);
     let reduced = decimate(signal, factor, rate_hz);
     let rate = rate_hz / factor as f64;
     let smoothed = if rate > 0.4 {

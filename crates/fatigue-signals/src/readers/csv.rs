@@ -7,8 +7,12 @@
 
 use crate::capture::{Capture, Channel, Event, EventKind, Role};
 use crate::error::SignalError;
-use crate::options::ReadOptions;
-use std::path::Path;
+use crate::options::{ProcessOptions, ReadOptions};
+use crate::prepare::{CapturePreparation, PreparedCapture};
+use crate::quality::Extent;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Cursor, Read};
+use std::path::{Path, PathBuf};
 
 /// Role and unit a column name implies, or None when it implies nothing.
 pub(crate) fn role_from_name(name: &str) -> Option<(Role, &'static str)> {
@@ -85,11 +89,85 @@ pub(crate) fn to_canonical(
 
 /// Read a CSV/TSV capture.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
-    let bytes = std::fs::read(path).map_err(|source| SignalError::Io {
-        path: path.to_path_buf(),
-        source,
+    let file = open(path)?;
+    parse_from(file, path, options)
+}
+
+/// Parse CSV/TSV capture bytes; `path` names the source in errors. Public for the fuzz targets.
+pub fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
+    parse_from(bytes, path, options)
+}
+
+fn open(path: &Path) -> Result<BufReader<File>, SignalError> {
+    File::open(path)
+        .map(|f| BufReader::with_capacity(1 << 16, f))
+        .map_err(|source| SignalError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
+fn parse_from(
+    input: impl BufRead,
+    path: &Path,
+    options: &ReadOptions,
+) -> Result<Capture, SignalError> {
+    let (layout, mut rows) = Layout::read(input, path, options)?;
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); layout.plans.len()];
+    let axis = rows.for_each(&layout, |values| {
+        for (column, &v) in columns.iter_mut().zip(values) {
+            column.push(v);
+        }
     })?;
-    parse(&bytes, path, options)
+    let (rate_hz, start_s) = layout.rate_and_start(&axis, options)?;
+    let channels = layout
+        .plans
+        .iter()
+        .zip(columns)
+        .map(|(plan, samples)| Channel {
+            samples,
+            ..plan.channel(rate_hz, start_s)
+        })
+        .collect();
+    Ok(Capture {
+        source: path.to_path_buf(),
+        format: "csv".into(),
+        channels,
+        events: layout.meta.events(),
+    })
+}
+
+/// Read a CSV/TSV capture for conditioning without holding it: a first pass checks the file
+/// and finds each channel's rate and extremes, a second repairs and decimates the channels
+/// conditioning uses as the rows arrive (crate::prepare). Two passes, because what counts
+/// as clipping depends on the whole recording's extremes.
+pub fn read_prepared(
+    path: &Path,
+    read: &ReadOptions,
+    process: &ProcessOptions,
+) -> Result<PreparedCapture, SignalError> {
+    let (layout, mut rows) = Layout::read(open(path)?, path, read)?;
+    let mut extents = vec![Extent::default(); layout.plans.len()];
+    let axis = rows.for_each(&layout, |values| {
+        for (extent, &v) in extents.iter_mut().zip(values) {
+            extent.add(v);
+        }
+    })?;
+    let (rate_hz, start_s) = layout.rate_and_start(&axis, read)?;
+    let described: Vec<Channel> = layout
+        .plans
+        .iter()
+        .map(|p| p.channel(rate_hz, start_s))
+        .collect();
+    let mut preparation = CapturePreparation::new(described, &extents, path, read, process)?;
+    let (layout, mut rows) = Layout::read(open(path)?, path, read)?;
+    rows.for_each(&layout, |values| {
+        for (channel, &v) in values.iter().enumerate() {
+            preparation.push(channel, v);
+        }
+    })?;
+    let end_s = start_s + axis.rows as f64 / rate_hz;
+    Ok(preparation.finish("csv", layout.meta.events(), end_s, read))
 }
 
 /// Metadata from the leading comment lines.
@@ -100,230 +178,398 @@ struct Meta {
     exercise_end_s: Option<f64>,
 }
 
-/// Parse CSV/TSV capture bytes; `path` names the source in errors. Public for the fuzz targets.
-pub fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
-    let err = |line: usize, message: String| SignalError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
-    // Leading comments and blank lines.
-    let mut offset = 0;
-    let mut line_no = 0;
-    let mut meta = Meta::default();
-    while offset < bytes.len() {
-        let end = bytes[offset..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(bytes.len(), |p| offset + p + 1);
-        let line = String::from_utf8_lossy(&bytes[offset..end]);
-        let trimmed = line.trim();
-        if !(trimmed.is_empty() || trimmed.starts_with('#')) {
-            break;
+impl Meta {
+    fn events(&self) -> Vec<Event> {
+        let mut events = Vec::new();
+        if let Some(t) = self.exercise_start_s {
+            events.push(Event {
+                time_s: t,
+                kind: EventKind::ExerciseStart,
+                label: "exercise start".into(),
+            });
         }
-        line_no += 1;
-        if let Some((key, value)) = trimmed.trim_start_matches('#').split_once(':') {
-            let number = || {
-                value
-                    .trim()
-                    .parse::<f64>()
-                    .map_err(|_| err(line_no, format!("'{}' is not a number", value.trim())))
-            };
-            match key.trim() {
-                "rate_hz" => meta.rate_hz = Some(number()?),
-                "exercise_start_s" => meta.exercise_start_s = Some(number()?),
-                "exercise_end_s" => meta.exercise_end_s = Some(number()?),
-                _ => {}
+        if let Some(t) = self.exercise_end_s {
+            events.push(Event {
+                time_s: t,
+                kind: EventKind::ExerciseEnd,
+                label: "exercise end".into(),
+            });
+        }
+        events
+    }
+}
+
+/// One data column: its channel's name, role and canonical unit, and the map to that unit.
+struct ColumnPlan {
+    name: String,
+    role: Role,
+    scale: f64,
+    shift: f64,
+    unit: &'static str,
+}
+
+impl ColumnPlan {
+    /// The column's channel, without samples.
+    fn channel(&self, rate_hz: f64, start_s: f64) -> Channel {
+        Channel {
+            name: self.name.clone(),
+            role: self.role,
+            unit: self.unit.to_string(),
+            rate_hz,
+            start_s,
+            samples: Vec::new(),
+        }
+    }
+}
+
+/// What the comment lines and the header row say.
+struct Layout {
+    meta: Meta,
+    header_line: usize,
+    headers: Vec<String>,
+    /// Multiplier from the first column to seconds, when it is time.
+    time_scale: Option<f64>,
+    data_columns: Vec<usize>,
+    plans: Vec<ColumnPlan>,
+}
+
+/// The input again from its header row on (read once to find where the comments end).
+type FromHeader<R> = std::io::Chain<Cursor<Vec<u8>>, R>;
+
+/// The data rows after the header.
+struct Rows<R: Read> {
+    reader: csv::Reader<R>,
+    path: PathBuf,
+}
+
+impl Layout {
+    /// Read the comment lines and the header; the rows follow.
+    fn read<R: BufRead>(
+        mut input: R,
+        path: &Path,
+        options: &ReadOptions,
+    ) -> Result<(Layout, Rows<FromHeader<R>>), SignalError> {
+        let err = |line: usize, message: String| SignalError::Parse {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        // Leading comments and blank lines.
+        let mut line_no = 0;
+        let mut meta = Meta::default();
+        let mut line = Vec::new();
+        loop {
+            line.clear();
+            let read = input
+                .read_until(b'\n', &mut line)
+                .map_err(|source| SignalError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+            if read == 0 {
+                break;
+            }
+            let text = String::from_utf8_lossy(&line);
+            let trimmed = text.trim();
+            if !(trimmed.is_empty() || trimmed.starts_with('#')) {
+                break;
+            }
+            line_no += 1;
+            if let Some((key, value)) = trimmed.trim_start_matches('#').split_once(':') {
+                let number = || {
+                    value
+                        .trim()
+                        .parse::<f64>()
+                        .map_err(|_| err(line_no, format!("'{}' is not a number", value.trim())))
+                };
+                match key.trim() {
+                    "rate_hz" => meta.rate_hz = Some(number()?),
+                    "exercise_start_s" => meta.exercise_start_s = Some(number()?),
+                    "exercise_end_s" => meta.exercise_end_s = Some(number()?),
+                    _ => {}
+                }
             }
         }
-        offset = end;
-    }
-    let header_line = line_no + 1;
-    let body = &bytes[offset..];
-    if body.is_empty() {
-        return Err(err(header_line, "no header row".into()));
-    }
-    let first_line = body.split(|&b| b == b'\n').next().unwrap_or(body);
-    let delimiter = [b'\t', b';', b',']
-        .into_iter()
-        .max_by_key(|d| first_line.iter().filter(|b| *b == d).count())
-        .unwrap_or(b',');
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .has_headers(true)
-        .flexible(false)
-        .from_reader(body);
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| err(header_line, e.to_string()))?
-        .iter()
-        .map(|h| h.trim().to_string())
-        .collect();
+        let header_line = line_no + 1;
+        if line.is_empty() {
+            return Err(err(header_line, "no header row".into()));
+        }
+        let first_line = line.split(|&b| b == b'\n').next().unwrap_or(&line);
+        let delimiter = [b'\t', b';', b',']
+            .into_iter()
+            .max_by_key(|d| first_line.iter().filter(|b| *b == d).count())
+            .unwrap_or(b',');
+        let mut reader = csv::ReaderBuilder::new()
+            .delimiter(delimiter)
+            .has_headers(true)
+            .flexible(false)
+            .from_reader(Cursor::new(line).chain(input));
+        let headers: Vec<String> = reader
+            .headers()
+            .map_err(|e| err(header_line, e.to_string()))?
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
 
-    // Column plan: time column (scale to seconds) and channels.
-    let first = headers
-        .first()
-        .map(|h| h.to_ascii_lowercase())
-        .unwrap_or_default();
-    let time_scale = match first.as_str() {
-        "time_s" | "time" | "t" | "seconds" | "time (s)" | "timestamp_s" => Some(1.0),
-        "time_ms" | "ms" | "time (ms)" => Some(0.001),
-        _ => None,
-    };
-    let data_columns: Vec<usize> =
-        (if time_scale.is_some() { 1 } else { 0 }..headers.len()).collect();
-    if data_columns.is_empty() {
-        return Err(err(
+        // Column plan: time column (scale to seconds) and channels.
+        let first = headers
+            .first()
+            .map(|h| h.to_ascii_lowercase())
+            .unwrap_or_default();
+        let time_scale = match first.as_str() {
+            "time_s" | "time" | "t" | "seconds" | "time (s)" | "timestamp_s" => Some(1.0),
+            "time_ms" | "ms" | "time (ms)" => Some(0.001),
+            _ => None,
+        };
+        let data_columns: Vec<usize> =
+            (if time_scale.is_some() { 1 } else { 0 }..headers.len()).collect();
+        if data_columns.is_empty() {
+            return Err(err(
+                header_line,
+                "no channel columns after the time column".into(),
+            ));
+        }
+        let mut plans = Vec::with_capacity(data_columns.len());
+        for &c in &data_columns {
+            let name = &headers[c];
+            let (role, default_unit) = match (options.role_for(name), role_from_name(name)) {
+                (Some(r), Some((_, u))) => (r, u),
+                (Some(r), None) => (r, default_unit_for(r)),
+                (None, Some(ru)) => ru,
+                (None, None) => {
+                    return Err(err(
+                        header_line,
+                        format!("column '{name}' names no known role (ekg, bvp, gsr, resp, temp, ttl; x_ for others); give it a role in the options"),
+                    ))
+                }
+            };
+            let unit = options.unit_for(name).unwrap_or(default_unit);
+            let (scale, shift, canonical) = to_canonical(role, unit, options)
+                .map_err(|m| err(header_line, format!("column '{name}': {m}")))?;
+            plans.push(ColumnPlan {
+                name: name.clone(),
+                role,
+                scale,
+                shift,
+                unit: canonical,
+            });
+        }
+        let layout = Layout {
+            meta,
             header_line,
-            "no channel columns after the time column".into(),
-        ));
+            headers,
+            time_scale,
+            data_columns,
+            plans,
+        };
+        let rows = Rows {
+            reader,
+            path: path.to_path_buf(),
+        };
+        Ok((layout, rows))
     }
-    let mut plans = Vec::with_capacity(data_columns.len());
-    for &c in &data_columns {
-        let name = &headers[c];
-        let (role, default_unit) = match (options.role_for(name), role_from_name(name)) {
-            (Some(r), Some((_, u))) => (r, u),
-            (Some(r), None) => (r, default_unit_for(r)),
-            (None, Some(ru)) => ru,
-            (None, None) => {
+
+    /// The sample rate and the first sample's time, from the time column or a declared rate.
+    fn rate_and_start(
+        &self,
+        axis: &TimeAxis,
+        options: &ReadOptions,
+    ) -> Result<(f64, f64), SignalError> {
+        let header_line = self.header_line;
+        let err = |line: usize, message: String| SignalError::Parse {
+            path: axis.path.clone(),
+            line,
+            message,
+        };
+        let rows = axis.rows;
+        if rows == 0 {
+            return Err(err(header_line, "header only: no data rows".into()));
+        }
+        let declared = options.rate_hz.or(self.meta.rate_hz);
+        let (rate_hz, start_s) = match (self.time_scale, declared, axis.first_s) {
+            (Some(_), _, Some(first)) if rows >= 2 => {
+                let measured = (rows - 1) as f64 / (axis.last_s - first);
+                if let Some(d) = declared {
+                    if ((measured - d) / d).abs() > 0.01 {
+                        return Err(err(header_line, format!("declared rate {d} Hz disagrees with the time column ({measured:.3} Hz)")));
+                    }
+                }
+                (declared.unwrap_or(measured), first)
+            }
+            (Some(_), Some(d), Some(first)) => (d, first),
+            (Some(_), None, _) => {
                 return Err(err(
-                    header_line,
-                    format!("column '{name}' names no known role (ekg, bvp, gsr, resp, temp, ttl; x_ for others); give it a role in the options"),
+                    header_line + 1,
+                    "one row and no declared rate: cannot tell the sample rate".into(),
                 ))
             }
-        };
-        let unit = options.unit_for(name).unwrap_or(default_unit);
-        let (scale, shift, canonical) = to_canonical(role, unit, options)
-            .map_err(|m| err(header_line, format!("column '{name}': {m}")))?;
-        plans.push((name.clone(), role, scale, shift, canonical));
-    }
-
-    let mut time: Vec<f64> = Vec::new();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); data_columns.len()];
-    let mut record = csv::ByteRecord::new();
-    loop {
-        match reader.read_byte_record(&mut record) {
-            Ok(false) => break,
-            Ok(true) => {}
-            Err(e) => {
-                let line = e.position().map_or(0, |p| p.line() as usize) + header_line - 1;
-                let message = match e.kind() {
-                    csv::ErrorKind::UnequalLengths {
-                        expected_len, len, ..
-                    } => {
-                        format!("row has {len} fields, the header has {expected_len} (truncated or malformed row)")
-                    }
-                    _ => e.to_string(),
-                };
-                return Err(err(line, message));
-            }
-        }
-        let line = record.position().map_or(0, |p| p.line() as usize) + header_line - 1;
-        if let Some(scale) = time_scale {
-            let t = parse_number(&record[0]).map_err(|m| err(line, format!("time: {m}")))?;
-            if !t.is_finite() {
-                return Err(err(line, "time is not a finite number".into()));
-            }
-            let t = t * scale;
-            if let Some(&prev) = time.last() {
-                if t <= prev {
-                    return Err(err(
-                        line,
-                        format!("time {t} s does not increase (previous row {prev} s)"),
-                    ));
-                }
-            }
-            time.push(t);
-        }
-        for (k, &c) in data_columns.iter().enumerate() {
-            let v = parse_number(&record[c])
-                .map_err(|m| err(line, format!("column '{}': {m}", headers[c])))?;
-            let (_, _, scale, shift, _) = &plans[k];
-            columns[k].push(v * scale + shift);
-        }
-    }
-    let rows = columns[0].len();
-    if rows == 0 {
-        return Err(err(header_line, "header only: no data rows".into()));
-    }
-    let declared = options.rate_hz.or(meta.rate_hz);
-    let (rate_hz, start_s) = match (time_scale, declared) {
-        (Some(_), _) if rows >= 2 => {
-            let span = time[rows - 1] - time[0];
-            let measured = (rows - 1) as f64 / span;
-            // Uniform sampling: every step within 1 % of the typical (median) step.
-            let steps: Vec<f64> = time.windows(2).map(|w| w[1] - w[0]).collect();
-            let step = crate::filters::median(&steps);
-            if let Some(i) =
-                (1..rows).find(|&i| ((time[i] - time[i - 1]) - step).abs() > 0.01 * step + 1e-9)
-            {
-                return Err(err(
-                    header_line + 1 + i,
-                    format!("time step {:.6} s differs from the usual step {step:.6} s: samples must be uniform", time[i] - time[i - 1]),
-                ));
-            }
-            if let Some(d) = declared {
-                if ((measured - d) / d).abs() > 0.01 {
-                    return Err(err(header_line, format!("declared rate {d} Hz disagrees with the time column ({measured:.3} Hz)")));
-                }
-            }
-            (declared.unwrap_or(measured), time[0])
-        }
-        (Some(_), Some(d)) => (d, time[0]),
-        (Some(_), None) => {
-            return Err(err(
-                header_line + 1,
-                "one row and no declared rate: cannot tell the sample rate".into(),
-            ))
-        }
-        (None, Some(d)) => (d, 0.0),
-        (None, None) => {
-            return Err(err(
+            (None, Some(d), _) => (d, 0.0),
+            _ => return Err(err(
                 header_line,
                 "no time column (time_s / time_ms) and no declared rate (# rate_hz: or options)"
                     .into(),
-            ))
+            )),
+        };
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(err(
+                header_line,
+                format!("sample rate {rate_hz} must be positive"),
+            ));
         }
-    };
-    if !(rate_hz.is_finite() && rate_hz > 0.0) {
-        return Err(err(
-            header_line,
-            format!("sample rate {rate_hz} must be positive"),
-        ));
+        Ok((rate_hz, start_s))
     }
-    let channels = plans
-        .into_iter()
-        .zip(columns)
-        .map(|((name, role, _, _, unit), samples)| Channel {
-            name,
-            role,
-            unit: unit.to_string(),
-            rate_hz,
-            start_s,
-            samples,
-        })
-        .collect();
-    let mut events = Vec::new();
-    if let Some(t) = meta.exercise_start_s {
-        events.push(Event {
-            time_s: t,
-            kind: EventKind::ExerciseStart,
-            label: "exercise start".into(),
-        });
+}
+
+impl<R: Read> Rows<R> {
+    /// Each row's channel values (in canonical units) to `row`, in order; the time column
+    /// is checked on the way (finite, increasing, uniform).
+    fn for_each(
+        &mut self,
+        layout: &Layout,
+        mut row: impl FnMut(&[f64]),
+    ) -> Result<TimeAxis, SignalError> {
+        let path = self.path.clone();
+        let header_line = layout.header_line;
+        let err = |line: usize, message: String| SignalError::Parse {
+            path: path.clone(),
+            line,
+            message,
+        };
+        let mut axis = TimeAxis::new(path.clone());
+        let mut values = vec![0.0; layout.plans.len()];
+        let mut record = csv::ByteRecord::new();
+        loop {
+            match self.reader.read_byte_record(&mut record) {
+                Ok(false) => break,
+                Ok(true) => {}
+                Err(e) => {
+                    let line = e.position().map_or(0, |p| p.line() as usize) + header_line - 1;
+                    let message = match e.kind() {
+                        csv::ErrorKind::UnequalLengths {
+                            expected_len, len, ..
+                        } => {
+                            format!("row has {len} fields, the header has {expected_len} (truncated or malformed row)")
+                        }
+                        _ => e.to_string(),
+                    };
+                    return Err(err(line, message));
+                }
+            }
+            let line = record.position().map_or(0, |p| p.line() as usize) + header_line - 1;
+            if let Some(scale) = layout.time_scale {
+                let t = parse_number(&record[0]).map_err(|m| err(line, format!("time: {m}")))?;
+                if !t.is_finite() {
+                    return Err(err(line, "time is not a finite number".into()));
+                }
+                axis.push(line, t * scale)?;
+            } else {
+                axis.rows += 1;
+            }
+            for ((value, &c), plan) in values
+                .iter_mut()
+                .zip(&layout.data_columns)
+                .zip(&layout.plans)
+            {
+                let v = parse_number(&record[c])
+                    .map_err(|m| err(line, format!("column '{}': {m}", layout.headers[c])))?;
+                *value = v * plan.scale + plan.shift;
+            }
+            row(&values);
+        }
+        axis.finish()?;
+        Ok(axis)
     }
-    if let Some(t) = meta.exercise_end_s {
-        events.push(Event {
-            time_s: t,
-            kind: EventKind::ExerciseEnd,
-            label: "exercise end".into(),
-        });
+}
+
+/// Steps the usual time step is the median of: enough to see past a jittery clock, few
+/// enough to keep in memory however long the file.
+const STEPS_FOR_USUAL: usize = 1024;
+
+/// The time column as it goes by: first and last time, rows, and every step checked against
+/// the usual one (the median of the first [`STEPS_FOR_USUAL`]).
+struct TimeAxis {
+    path: PathBuf,
+    rows: usize,
+    first_s: Option<f64>,
+    last_s: f64,
+    /// (line, time) of the first rows, until the usual step is known.
+    early: Vec<(usize, f64)>,
+    usual_step: Option<f64>,
+}
+
+impl TimeAxis {
+    fn new(path: PathBuf) -> Self {
+        TimeAxis {
+            path,
+            rows: 0,
+            first_s: None,
+            last_s: f64::NAN,
+            early: Vec::new(),
+            usual_step: None,
+        }
     }
-    Ok(Capture {
-        source: path.to_path_buf(),
-        format: "csv".into(),
-        channels,
-        events,
-    })
+
+    fn push(&mut self, line: usize, t: f64) -> Result<(), SignalError> {
+        if self.first_s.is_some() && t <= self.last_s {
+            return Err(self.error(
+                line,
+                format!(
+                    "time {t} s does not increase (previous row {} s)",
+                    self.last_s
+                ),
+            ));
+        }
+        if let Some(step) = self.usual_step {
+            self.check_step(line, t - self.last_s, step)?;
+        } else {
+            self.early.push((line, t));
+            if self.early.len() > STEPS_FOR_USUAL {
+                self.settle_usual_step()?;
+            }
+        }
+        self.first_s.get_or_insert(t);
+        self.last_s = t;
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<(), SignalError> {
+        if self.usual_step.is_none() && self.early.len() >= 2 {
+            self.settle_usual_step()?;
+        }
+        Ok(())
+    }
+
+    /// The usual step from the early rows, and their steps checked against it.
+    fn settle_usual_step(&mut self) -> Result<(), SignalError> {
+        let steps: Vec<f64> = self.early.windows(2).map(|w| w[1].1 - w[0].1).collect();
+        let step = crate::filters::median(&steps);
+        for w in self.early.windows(2) {
+            self.check_step(w[1].0, w[1].1 - w[0].1, step)?;
+        }
+        self.usual_step = Some(step);
+        self.early = Vec::new();
+        Ok(())
+    }
+
+    /// Uniform sampling: every step within 1 % of the usual step.
+    fn check_step(&self, line: usize, step: f64, usual: f64) -> Result<(), SignalError> {
+        if (step - usual).abs() > 0.01 * usual + 1e-9 {
+            return Err(self.error(
+                line,
+                format!("time step {step:.6} s differs from the usual step {usual:.6} s: samples must be uniform"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn error(&self, line: usize, message: String) -> SignalError {
+        SignalError::Parse {
+            path: self.path.clone(),
+            line,
+            message,
+        }
+    }
 }
 
 fn default_unit_for(role: Role) -> &'static str {

@@ -6,7 +6,11 @@
 
 use crate::capture::{Capture, Channel, Event, EventKind, Role};
 use crate::error::SignalError;
-use crate::options::ReadOptions;
+use crate::options::{ProcessOptions, ReadOptions};
+use crate::prepare::{CapturePreparation, PreparedCapture};
+use crate::quality::Extent;
+use std::fs::File;
+use std::io::{BufReader, Read};
 use std::path::Path;
 
 struct SignalHeader {
@@ -17,190 +21,363 @@ struct SignalHeader {
     samples_per_record: usize,
 }
 
+impl SignalHeader {
+    /// The EDF+/BDF+ annotation signal, whose records carry events.
+    fn is_annotations(&self) -> bool {
+        self.label == "EDF Annotations" || self.label == "BDF Annotations"
+    }
+    /// Any annotation-like signal: not a channel.
+    fn is_other_annotations(&self) -> bool {
+        self.label.ends_with("Annotations")
+    }
+}
+
+/// From a data signal's digital samples to its channel's values.
+struct SampleMap {
+    channel: usize,
+    digital_min: f64,
+    gain: f64,
+    physical_min: f64,
+    /// To the role's canonical unit (EKG in micro-volts).
+    unit_scale: f64,
+}
+
+impl SampleMap {
+    fn physical(&self, digital: f64) -> f64 {
+        ((digital - self.digital_min) * self.gain + self.physical_min) * self.unit_scale
+    }
+}
+
+/// The fixed header and the signal headers: everything but the data records.
+struct Header {
+    bdf: bool,
+    signals: Vec<SignalHeader>,
+    /// Bytes per sample: 2 (EDF) or 3 (BDF).
+    width: usize,
+    record_len: usize,
+    records: usize,
+    record_s: f64,
+}
+
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
-    let bytes = std::fs::read(path).map_err(|source| SignalError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse(&bytes, path, options)
+    let (header, mut input) = open(path)?;
+    collect(&header, &mut input, path, options)
 }
 
 /// Parse EDF/EDF+/BDF bytes; `path` names the source in errors. Public for the fuzz targets.
 pub fn parse(bytes: &[u8], path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
-    let bad = |offset: usize, message: String| SignalError::Binary {
+    let mut input = bytes;
+    let header = Header::read(&mut input, bytes.len() as u64, path)?;
+    collect(&header, &mut input, path, options)
+}
+
+/// Read an EDF/BDF file for conditioning without holding it: a first pass over the data
+/// records finds each channel's extremes (and the annotations), a second prepares the
+/// channels record by record (crate::prepare).
+pub fn read_prepared(
+    path: &Path,
+    read: &ReadOptions,
+    process: &ProcessOptions,
+) -> Result<PreparedCapture, SignalError> {
+    let (header, mut input) = open(path)?;
+    let described = header.channels(read);
+    let mut extents = vec![Extent::default(); described.len()];
+    let mut events = Vec::new();
+    header.for_each_sample(&mut input, path, read, &mut events, |channel, v| {
+        extents[channel].add(v)
+    })?;
+    let mut preparation = CapturePreparation::new(described, &extents, path, read, process)?;
+    let (header, mut input) = open(path)?;
+    header.for_each_sample(&mut input, path, read, &mut Vec::new(), |channel, v| {
+        preparation.push(channel, v)
+    })?;
+    Ok(preparation.finish(header.format(), events, header.end_s(), read))
+}
+
+/// The file's header, and the file positioned at its first data record.
+fn open(path: &Path) -> Result<(Header, BufReader<File>), SignalError> {
+    let io = |source| SignalError::Io {
         path: path.to_path_buf(),
-        offset: offset as u64,
-        message,
+        source,
     };
-    if bytes.len() < 256 {
-        return Err(bad(
-            0,
-            format!(
-                "{} bytes: shorter than the 256-byte EDF header",
-                bytes.len()
-            ),
-        ));
+    let file = File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    let mut input = BufReader::with_capacity(1 << 16, file);
+    let header = Header::read(&mut input, len, path)?;
+    Ok((header, input))
+}
+
+/// Every record read into one capture.
+fn collect(
+    header: &Header,
+    input: &mut impl Read,
+    path: &Path,
+    options: &ReadOptions,
+) -> Result<Capture, SignalError> {
+    let mut channels = header.channels(options);
+    for (c, s) in channels
+        .iter_mut()
+        .zip(header.signals.iter().filter(|s| !s.is_other_annotations()))
+    {
+        c.samples
+            .reserve_exact(s.samples_per_record * header.records);
     }
-    let bdf = bytes[0] == 0xFF && &bytes[1..8] == b"BIOSEMI";
-    if !bdf && &bytes[0..8] != b"0       " {
-        return Err(bad(
-            0,
-            "version field is neither '0' (EDF) nor 0xFF BIOSEMI (BDF)".into(),
-        ));
-    }
-    let text = |at: usize, len: usize| {
-        String::from_utf8_lossy(&bytes[at..at + len])
-            .trim()
-            .to_string()
-    };
-    let number = |at: usize, len: usize, what: &str| -> Result<f64, SignalError> {
-        let t = text(at, len);
-        t.parse::<f64>()
-            .map_err(|_| bad(at, format!("{what} '{t}' is not a number")))
-    };
-    let header_bytes = number(184, 8, "header size")? as usize;
-    let records = number(236, 8, "number of data records")?;
-    let record_s = number(244, 8, "data record duration")?;
-    let ns = number(252, 4, "number of signals")? as usize;
-    // Numbers like "9e99" fit the 4-byte field: the expected size must not overflow.
-    let expected_header = ns.checked_add(1).and_then(|n| n.checked_mul(256));
-    if ns == 0 || expected_header != Some(header_bytes) {
-        return Err(bad(
-            184,
-            format!(
-                "header size {header_bytes} does not match {ns} signals (expected {})",
-                expected_header.map_or("more than fits in memory".into(), |n| n.to_string())
-            ),
-        ));
-    }
-    if bytes.len() < header_bytes {
-        return Err(bad(
-            bytes.len(),
-            format!("file ends inside the signal headers ({header_bytes} bytes expected)"),
-        ));
-    }
-    if !(record_s.is_finite() && record_s > 0.0) {
-        return Err(bad(
-            244,
-            format!("data record duration {record_s} must be positive"),
-        ));
-    }
-    // Per-signal fields are stored field by field: all labels, then all transducers, ...
-    let field = |offset: usize, width: usize, i: usize| 256 + offset * ns + i * width;
-    let mut signals = Vec::with_capacity(ns);
-    for i in 0..ns {
-        let label = text(field(0, 16, i), 16);
-        let unit = text(field(96, 8, i), 8);
-        let pmin = number(field(104, 8, i), 8, "physical minimum")?;
-        let pmax = number(field(112, 8, i), 8, "physical maximum")?;
-        let dmin = number(field(120, 8, i), 8, "digital minimum")?;
-        let dmax = number(field(128, 8, i), 8, "digital maximum")?;
-        let spr = number(field(216, 8, i), 8, "samples per record")? as usize;
-        if dmax <= dmin {
+    let mut events = Vec::new();
+    header.for_each_sample(input, path, options, &mut events, |channel, v| {
+        channels[channel].samples.push(v)
+    })?;
+    Ok(Capture {
+        source: path.to_path_buf(),
+        format: header.format().into(),
+        channels,
+        events,
+    })
+}
+
+impl Header {
+    /// Read and check the header from the start of a file of `total_len` bytes.
+    fn read(input: &mut impl Read, total_len: u64, path: &Path) -> Result<Header, SignalError> {
+        let bad = |offset: usize, message: String| SignalError::Binary {
+            path: path.to_path_buf(),
+            offset: offset as u64,
+            message,
+        };
+        let mut bytes = vec![0u8; 256];
+        if total_len < 256 || input.read_exact(&mut bytes).is_err() {
             return Err(bad(
-                field(120, 8, i),
-                format!("signal '{label}': digital maximum {dmax} is not above minimum {dmin}"),
+                0,
+                format!("{total_len} bytes: shorter than the 256-byte EDF header"),
             ));
         }
-        signals.push(SignalHeader {
-            label,
-            unit,
-            physical: (pmin, pmax),
-            digital: (dmin, dmax),
-            samples_per_record: spr,
-        });
-    }
-    let width = if bdf { 3 } else { 2 };
-    let record_len = signals
-        .iter()
-        .try_fold(0usize, |sum, s| {
-            s.samples_per_record.checked_mul(width)?.checked_add(sum)
+        let bdf = bytes[0] == 0xFF && &bytes[1..8] == b"BIOSEMI";
+        if !bdf && &bytes[0..8] != b"0       " {
+            return Err(bad(
+                0,
+                "version field is neither '0' (EDF) nor 0xFF BIOSEMI (BDF)".into(),
+            ));
+        }
+        let text = |bytes: &[u8], at: usize, len: usize| {
+            String::from_utf8_lossy(&bytes[at..at + len])
+                .trim()
+                .to_string()
+        };
+        let number =
+            |bytes: &[u8], at: usize, len: usize, what: &str| -> Result<f64, SignalError> {
+                let t = text(bytes, at, len);
+                t.parse::<f64>()
+                    .map_err(|_| bad(at, format!("{what} '{t}' is not a number")))
+            };
+        let header_bytes = number(&bytes, 184, 8, "header size")? as usize;
+        let records = number(&bytes, 236, 8, "number of data records")?;
+        let record_s = number(&bytes, 244, 8, "data record duration")?;
+        let ns = number(&bytes, 252, 4, "number of signals")? as usize;
+        // Numbers like "9e99" fit the 4-byte field: the expected size must not overflow.
+        let expected_header = ns.checked_add(1).and_then(|n| n.checked_mul(256));
+        if ns == 0 || expected_header != Some(header_bytes) {
+            return Err(bad(
+                184,
+                format!(
+                    "header size {header_bytes} does not match {ns} signals (expected {})",
+                    expected_header.map_or("more than fits in memory".into(), |n| n.to_string())
+                ),
+            ));
+        }
+        if total_len < header_bytes as u64 {
+            return Err(bad(
+                total_len as usize,
+                format!("file ends inside the signal headers ({header_bytes} bytes expected)"),
+            ));
+        }
+        if !(record_s.is_finite() && record_s > 0.0) {
+            return Err(bad(
+                244,
+                format!("data record duration {record_s} must be positive"),
+            ));
+        }
+        bytes.resize(header_bytes, 0);
+        input
+            .read_exact(&mut bytes[256..])
+            .map_err(|source| SignalError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        // Per-signal fields are stored field by field: all labels, then all transducers, ...
+        let field = |offset: usize, width: usize, i: usize| 256 + offset * ns + i * width;
+        let mut signals = Vec::with_capacity(ns);
+        for i in 0..ns {
+            let label = text(&bytes, field(0, 16, i), 16);
+            let unit = text(&bytes, field(96, 8, i), 8);
+            let pmin = number(&bytes, field(104, 8, i), 8, "physical minimum")?;
+            let pmax = number(&bytes, field(112, 8, i), 8, "physical maximum")?;
+            let dmin = number(&bytes, field(120, 8, i), 8, "digital minimum")?;
+            let dmax = number(&bytes, field(128, 8, i), 8, "digital maximum")?;
+            let spr = number(&bytes, field(216, 8, i), 8, "samples per record")? as usize;
+            if dmax <= dmin {
+                return Err(bad(
+                    field(120, 8, i),
+                    format!("signal '{label}': digital maximum {dmax} is not above minimum {dmin}"),
+                ));
+            }
+            signals.push(SignalHeader {
+                label,
+                unit,
+                physical: (pmin, pmax),
+                digital: (dmin, dmax),
+                samples_per_record: spr,
+            });
+        }
+        let width = if bdf { 3 } else { 2 };
+        let record_len = signals
+            .iter()
+            .try_fold(0usize, |sum, s| {
+                s.samples_per_record.checked_mul(width)?.checked_add(sum)
+            })
+            .ok_or_else(|| {
+                bad(
+                    field(216, 8, 0),
+                    "samples per record add up to more than fits in memory".into(),
+                )
+            })?;
+        if record_len == 0 {
+            return Err(bad(256, "signals hold no samples per record".into()));
+        }
+        let available = ((total_len - header_bytes as u64) / record_len as u64) as usize;
+        // -1 records means "unknown" (still recording); otherwise the file must hold them all.
+        let n_records = if records < 0.0 {
+            available
+        } else {
+            records as usize
+        };
+        if available < n_records {
+            return Err(bad(
+                header_bytes + available * record_len,
+                format!("header declares {n_records} data records but the file holds {available}: truncated"),
+            ));
+        }
+        Ok(Header {
+            bdf,
+            signals,
+            width,
+            record_len,
+            records: n_records,
+            record_s,
         })
-        .ok_or_else(|| {
-            bad(
-                field(216, 8, 0),
-                "samples per record add up to more than fits in memory".into(),
-            )
-        })?;
-    if record_len == 0 {
-        return Err(bad(256, "signals hold no samples per record".into()));
     }
-    let available = (bytes.len() - header_bytes) / record_len;
-    // -1 records means "unknown" (still recording); otherwise the file must hold them all.
-    let n_records = if records < 0.0 {
-        available
-    } else {
-        records as usize
-    };
-    if available < n_records {
-        return Err(bad(
-            header_bytes + available * record_len,
-            format!("header declares {n_records} data records but the file holds {available}: truncated"),
-        ));
+
+    fn format(&self) -> &'static str {
+        if self.bdf {
+            "bdf"
+        } else {
+            "edf"
+        }
     }
-    let mut samples: Vec<Vec<f64>> = signals
-        .iter()
-        .map(|s| Vec::with_capacity(s.samples_per_record * n_records))
-        .collect();
-    let mut events = Vec::new();
-    let mut pos = header_bytes;
-    for _ in 0..n_records {
-        for (s, out) in signals.iter().zip(samples.iter_mut()) {
-            let len = s.samples_per_record * width;
-            let chunk = &bytes[pos..pos + len];
-            if s.label == "EDF Annotations" || s.label == "BDF Annotations" {
-                events.extend(parse_annotations(chunk));
-            } else {
+
+    /// The data signals as channels (annotations aside), without their samples.
+    fn channels(&self, options: &ReadOptions) -> Vec<Channel> {
+        self.signals
+            .iter()
+            .filter(|s| !s.is_other_annotations())
+            .map(|s| {
+                let role = options
+                    .role_for(&s.label)
+                    .unwrap_or_else(|| role_from_label(&s.label));
+                let unit = if role == Role::Ekg {
+                    "uV".into()
+                } else {
+                    s.unit.clone()
+                };
+                Channel {
+                    name: s.label.clone(),
+                    role,
+                    unit,
+                    rate_hz: s.samples_per_record as f64 / self.record_s,
+                    start_s: 0.0,
+                    samples: Vec::new(),
+                }
+            })
+            .collect()
+    }
+
+    /// End of the longest data signal, seconds.
+    fn end_s(&self) -> f64 {
+        self.signals
+            .iter()
+            .filter(|s| !s.is_other_annotations())
+            .map(|s| {
+                let rate_hz = s.samples_per_record as f64 / self.record_s;
+                0.0 + (s.samples_per_record * self.records) as f64 / rate_hz
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Every data record in turn: each data signal's samples, in physical units (EKG in
+    /// micro-volts), to `sample(channel, value)` with channels numbered as
+    /// [`Header::channels`] gives them; annotations to `events`.
+    fn for_each_sample(
+        &self,
+        input: &mut impl Read,
+        path: &Path,
+        options: &ReadOptions,
+        events: &mut Vec<Event>,
+        mut sample: impl FnMut(usize, f64),
+    ) -> Result<(), SignalError> {
+        let channels = self.channels(options);
+        let mut data = channels.iter().enumerate();
+        let maps: Vec<Option<SampleMap>> = self
+            .signals
+            .iter()
+            .map(|s| {
+                if s.is_other_annotations() {
+                    return None;
+                }
+                let (channel, c) = data.next()?;
                 let (pmin, pmax) = s.physical;
                 let (dmin, dmax) = s.digital;
-                let gain = (pmax - pmin) / (dmax - dmin);
-                for raw in chunk.chunks_exact(width) {
-                    let digital = if bdf {
+                let scale = match (c.role, s.unit.to_ascii_lowercase().as_str()) {
+                    (Role::Ekg, "mv") => 1000.0,
+                    (Role::Ekg, "v") => 1e6,
+                    _ => 1.0,
+                };
+                Some(SampleMap {
+                    channel,
+                    digital_min: dmin,
+                    gain: (pmax - pmin) / (dmax - dmin),
+                    physical_min: pmin,
+                    unit_scale: scale,
+                })
+            })
+            .collect();
+        let mut record = vec![0u8; self.record_len];
+        for _ in 0..self.records {
+            input
+                .read_exact(&mut record)
+                .map_err(|source| SignalError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+            let mut chunks = record.as_slice();
+            for (s, map) in self.signals.iter().zip(&maps) {
+                let (chunk, rest) = chunks.split_at(s.samples_per_record * self.width);
+                chunks = rest;
+                let Some(map) = map else {
+                    if s.is_annotations() {
+                        events.extend(parse_annotations(chunk));
+                    }
+                    continue;
+                };
+                for raw in chunk.chunks_exact(self.width) {
+                    let digital = if self.bdf {
                         (((raw[2] as i32) << 24 | (raw[1] as i32) << 16 | (raw[0] as i32) << 8)
                             >> 8) as f64
                     } else {
                         i16::from_le_bytes([raw[0], raw[1]]) as f64
                     };
-                    out.push((digital - dmin) * gain + pmin);
+                    sample(map.channel, map.physical(digital));
                 }
             }
-            pos += len;
         }
+        Ok(())
     }
-    let channels = signals
-        .into_iter()
-        .zip(samples)
-        .filter(|(s, _)| !s.label.ends_with("Annotations"))
-        .map(|(s, mut data)| {
-            let role = options
-                .role_for(&s.label)
-                .unwrap_or_else(|| role_from_label(&s.label));
-            let mut unit = s.unit.clone();
-            if role == Role::Ekg {
-                let scale = match s.unit.to_ascii_lowercase().as_str() {
-                    "mv" => 1000.0,
-                    "v" => 1e6,
-                    _ => 1.0,
-                };
-                data.iter_mut().for_each(|v| *v *= scale);
-                unit = "uV".into();
-            }
-            Channel {
-                name: s.label,
-                role,
-                unit,
-                rate_hz: s.samples_per_record as f64 / record_s,
-                start_s: 0.0,
-                samples: data,
-            }
-        })
-        .collect();
-    Ok(Capture {
-        source: path.to_path_buf(),
-        format: if bdf { "bdf" } else { "edf" }.into(),
-        channels,
-        events,
-    })
 }
 
 /// Time-stamped annotation lists: "+onset[\x15duration]\x14text\x14...\x00". The first, empty
@@ -345,5 +522,102 @@ pub(crate) mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("256-byte"), "{e}");
+    }
+
+    /// Label, unit, samples per 1 s record, physical range, samples.
+    type TestSignal<'a> = (&'a str, &'a str, usize, (f64, f64), Vec<f64>);
+
+    /// An EDF file of 16-bit signals, every signal `records` seconds long.
+    fn edf_of(signals: &[TestSignal<'_>], records: usize) -> Vec<u8> {
+        let pad = |s: &str, n: usize| format!("{s:<n$}");
+        let ns = signals.len();
+        let mut h = String::new();
+        h += &pad("0", 8);
+        h += &pad("X X X X", 80);
+        h += &pad("Startdate 01-JAN-2026 X X X", 80);
+        h += "01.01.2600.00.00";
+        h += &pad(&(256 * (ns + 1)).to_string(), 8);
+        h += &pad("EDF+C", 44);
+        h += &pad(&records.to_string(), 8);
+        h += &pad("1", 8);
+        h += &pad(&ns.to_string(), 4);
+        let field = |h: &mut String, width: usize, f: &dyn Fn(usize) -> String| {
+            for i in 0..ns {
+                *h += &pad(&f(i), width);
+            }
+        };
+        field(&mut h, 16, &|i| signals[i].0.to_string());
+        field(&mut h, 80, &|_| String::new());
+        field(&mut h, 8, &|i| signals[i].1.to_string());
+        field(&mut h, 8, &|i| signals[i].3 .0.to_string());
+        field(&mut h, 8, &|i| signals[i].3 .1.to_string());
+        field(&mut h, 8, &|_| "-32768".into());
+        field(&mut h, 8, &|_| "32767".into());
+        field(&mut h, 80, &|_| String::new());
+        field(&mut h, 8, &|i| signals[i].2.to_string());
+        field(&mut h, 32, &|_| String::new());
+        let mut bytes = h.into_bytes();
+        for record in 0..records {
+            for (_, _, spr, (lo, hi), samples) in signals {
+                for v in &samples[record * spr..(record + 1) * spr] {
+                    let digital = -32768.0 + (v - lo) / (hi - lo) * 65535.0;
+                    bytes.extend((digital.round().clamp(-32768.0, 32767.0) as i16).to_le_bytes());
+                }
+            }
+        }
+        bytes
+    }
+
+    #[test]
+    fn streaming_an_edf_gives_the_features_of_reading_it_whole() {
+        let seconds = 40;
+        let (ekg, _) = crate::ekg::tests::synthetic_ekg(512.0, seconds as f64, true);
+        let resp: Vec<f64> = (0..32 * seconds)
+            .map(|i| (i as f64 / 32.0 * 2.0 * std::f64::consts::PI * 0.3).sin())
+            .collect();
+        let mut gsr: Vec<f64> = (0..64 * seconds)
+            .map(|i| 2.0 + 0.5 * (i as f64 / 64.0 * 0.05).sin())
+            .collect();
+        // A clipped stretch at the range's top, repaired while streaming.
+        for v in &mut gsr[640..700] {
+            *v = 3.0;
+        }
+        // Whole numbers, so the header's 8-character fields hold them.
+        let lo_hi = |x: &[f64]| {
+            let (a, b) = x
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            (a.floor(), b.ceil())
+        };
+        let bytes = edf_of(
+            &[
+                ("ECG II", "uV", 512, lo_hi(&ekg), ekg.clone()),
+                ("Resp chest", "au", 32, lo_hi(&resp), resp),
+                ("EDA", "uS", 64, (1.0, 3.0), gsr),
+            ],
+            seconds,
+        );
+        let path =
+            std::env::temp_dir().join(format!("fatigue-signals-stream-{}.edf", std::process::id()));
+        std::fs::write(&path, &bytes).unwrap();
+        let read = ReadOptions::default();
+        let process = ProcessOptions::default();
+        let whole = crate::read_capture(&path, &read).and_then(|c| crate::process(&c, &process));
+        let streamed = crate::readers::read_prepared(&path, &read, &process)
+            .and_then(|p| crate::process_prepared(&p, &process));
+        let _ = std::fs::remove_file(&path);
+        let (whole, streamed) = (whole.unwrap(), streamed.unwrap());
+        assert!(whole.ekg.is_some() && whole.resp.is_some() && whole.gsr.is_some());
+        assert!(
+            streamed.warnings.iter().any(|w| w.contains("clipped")),
+            "{:?}",
+            streamed.warnings
+        );
+        assert_eq!(
+            serde_json::to_string(&streamed).unwrap(),
+            serde_json::to_string(&whole).unwrap()
+        );
     }
 }

@@ -8,7 +8,8 @@ pub mod wfdb;
 
 use crate::capture::{Capture, Event, EventKind, Role};
 use crate::error::SignalError;
-use crate::options::ReadOptions;
+use crate::options::{ProcessOptions, ReadOptions};
+use crate::prepare::PreparedCapture;
 use std::path::Path;
 
 /// Read any supported capture: a .csv/.tsv/.txt file (project format, generic, or one BioGraph
@@ -16,7 +17,39 @@ use std::path::Path;
 /// .hea, an EDF/EDF+/BDF file. Then apply the options that concern every format: the exercise
 /// override, and the mocap start from the TTL channel's first rising edge.
 pub fn read_capture(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
-    let mut capture = if path.is_dir() {
+    let mut capture = read_as_described(path, options)?;
+    capture.source = path.to_path_buf();
+    apply_common_options(&mut capture, options);
+    Ok(capture)
+}
+
+/// Read a capture for conditioning ([`crate::prepare`]). Project/generic CSV and EDF/BDF
+/// files, the formats long recordings come in, are streamed and never held at their
+/// recorded rate; other formats are read whole, prepared, and released.
+pub fn read_prepared(
+    path: &Path,
+    read: &ReadOptions,
+    process: &ProcessOptions,
+) -> Result<PreparedCapture, SignalError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if path.is_file() {
+        match ext.as_str() {
+            "csv" | "tsv" | "txt" if biograph::sniff(path).is_none() => {
+                return csv::read_prepared(path, read, process)
+            }
+            "edf" | "bdf" | "rec" => return edf::read_prepared(path, read, process),
+            _ => {}
+        }
+    }
+    PreparedCapture::from_capture(&read_capture(path, read)?, process)
+}
+
+fn read_as_described(path: &Path, options: &ReadOptions) -> Result<Capture, SignalError> {
+    let capture = if path.is_dir() {
         if e4::is_session(path) {
             e4::read(path, options)?
         } else if biograph::is_export_folder(path) {
@@ -56,38 +89,41 @@ pub fn read_capture(path: &Path, options: &ReadOptions) -> Result<Capture, Signa
             }
         }
     };
-    capture.source = path.to_path_buf();
-    apply_common_options(&mut capture, options);
     Ok(capture)
 }
 
 fn apply_common_options(capture: &mut Capture, options: &ReadOptions) {
+    let ttl = capture.channel(Role::Ttl);
+    let edge = || ttl.and_then(|t| crate::events::rising_edge(t, options.ttl_threshold_v));
+    let mut events = capture.events.clone();
+    apply_common_events(&mut events, edge, options);
+    capture.events = events;
+}
+
+/// The options every format shares, on a capture's events: the exercise override, and the
+/// mocap start from the TTL line's first rising edge (`ttl_edge`) when no event gives it.
+pub(crate) fn apply_common_events(
+    events: &mut Vec<Event>,
+    ttl_edge: impl FnOnce() -> Option<f64>,
+    options: &ReadOptions,
+) {
     if let Some((start, end)) = options.exercise_s {
-        capture
-            .events
-            .retain(|e| !matches!(e.kind, EventKind::ExerciseStart | EventKind::ExerciseEnd));
-        capture.events.push(Event {
+        events.retain(|e| !matches!(e.kind, EventKind::ExerciseStart | EventKind::ExerciseEnd));
+        events.push(Event {
             time_s: start,
             kind: EventKind::ExerciseStart,
             label: "exercise start (option)".into(),
         });
-        capture.events.push(Event {
+        events.push(Event {
             time_s: end,
             kind: EventKind::ExerciseEnd,
             label: "exercise end (option)".into(),
         });
     }
-    if capture.event(EventKind::MocapStart).is_none() {
-        if let Some(t) = capture
-            .channel(Role::Ttl)
-            .and_then(|ttl| crate::events::rising_edge(ttl, options.ttl_threshold_v))
-        {
-            capture.events.push(Event {
-                time_s: t,
-                kind: EventKind::MocapStart,
-                label: "TTL rising edge".into(),
-            });
+    if !events.iter().any(|e| e.kind == EventKind::MocapStart) {
+        if let Some(t) = ttl_edge() {
+            events.push(crate::prepare::ttl_event(t));
         }
     }
-    capture.events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
 }

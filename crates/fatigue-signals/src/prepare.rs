@@ -1,0 +1,409 @@
+//! The first step of conditioning, separated so a reader can take it while it reads: each
+//! channel conditioning uses is repaired (quality) and decimated to the rate its module
+//! works at (EKG <= 500 Hz, BVP <= 128, GSR 16, respiration 25, temperature 4 Hz), and the
+//! TTL line is reduced to its rising edge. An hour at 2048 Hz is then about 20 MB instead of
+//! the 350 MB the recording takes at its own rate.
+//!
+//! [`process`](crate::process) prepares an in-memory capture this way first; a reader that
+//! streams ([`crate::readers::read_prepared`]) prepares the channels as the rows arrive and
+//! never holds the recording.
+
+use crate::capture::{Capture, Channel, Event, EventKind, Role};
+use crate::error::SignalError;
+use crate::events::RisingEdge;
+use crate::filters::Decimator;
+use crate::options::{ProcessOptions, ReadOptions};
+use crate::quality::{Extent, StreamingRepair, Unusable};
+use crate::{bvp, ekg, gsr, resp, temp};
+use std::path::PathBuf;
+
+/// A capture as conditioning needs it.
+#[derive(Debug, Clone)]
+pub struct PreparedCapture {
+    pub source: PathBuf,
+    pub format: String,
+    pub events: Vec<Event>,
+    /// End of the recording as read (a decimated channel's length rounds up to its step).
+    pub end_s: f64,
+    /// One channel per conditioned role, in [`CONDITIONED`] order, when the capture has it.
+    pub channels: Vec<PreparedChannel>,
+    /// Accelerometer axes (motion references for the pulse), as read.
+    pub motion: Vec<Channel>,
+    /// The capture has a channel of a conditioned role (false: only TTL and others).
+    pub has_conditionable: bool,
+}
+
+/// A channel repaired and at its work rate, or why it cannot be conditioned.
+#[derive(Debug, Clone)]
+pub struct PreparedChannel {
+    /// The role conditioning gives it (an EKG chosen by name may be recorded as another).
+    pub role: Role,
+    /// Its samples repaired and decimated, `rate_hz` the work rate; empty when unusable.
+    pub channel: Channel,
+    /// The repair's warnings, or why nothing usable is left.
+    pub repair: Result<Vec<String>, Unusable>,
+}
+
+/// The roles conditioning works on, in the order it reports them.
+pub const CONDITIONED: [Role; 5] = [Role::Ekg, Role::Bvp, Role::Gsr, Role::Resp, Role::Temp];
+
+/// The shortest recording each role's conditioning can use, seconds.
+pub fn min_seconds(role: Role) -> f64 {
+    match role {
+        Role::Bvp => 3.0,
+        Role::Resp => 5.0,
+        Role::Temp => 1.0,
+        _ => 2.0,
+    }
+}
+
+/// The integer factor a role's conditioning decimates a recording at `rate_hz` by.
+pub fn decimation_factor(role: Role, rate_hz: f64) -> usize {
+    match role {
+        Role::Ekg => ekg::decimation_factor(rate_hz),
+        Role::Bvp => bvp::decimation_factor(rate_hz),
+        Role::Gsr => gsr::decimation_factor(rate_hz),
+        Role::Resp => resp::decimation_factor(rate_hz),
+        Role::Temp => temp::decimation_factor(rate_hz),
+        Role::Ttl | Role::Other => 1,
+    }
+}
+
+/// What a capture's channels become: by index into its channel list.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Use {
+    /// Conditioned in this role.
+    Conditioned(Role),
+    /// The TTL line the mocap start comes from.
+    Sync,
+    /// Kept whole (an accelerometer axis the pulse tracker uses).
+    Motion,
+    /// Not needed for features.
+    Dropped,
+}
+
+/// How each channel (name, role) of a capture is used: the first of each conditioned role
+/// (or the EKG chosen by name), the first TTL line when the capture has no mocap start
+/// event, and accelerometer axes.
+pub fn plan_uses(
+    channels: &[(&str, Role)],
+    options: &ProcessOptions,
+    source: &std::path::Path,
+) -> Result<Vec<Use>, SignalError> {
+    let mut uses = vec![Use::Dropped; channels.len()];
+    let ekg = match &options.ekg_channel {
+        Some(name) => Some(
+            channels
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| SignalError::Invalid {
+                    path: source.to_path_buf(),
+                    message: format!(
+                        "no channel named '{name}' (channels: {})",
+                        channels
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })?,
+        ),
+        None => channels.iter().position(|(_, r)| *r == Role::Ekg),
+    };
+    if let Some(i) = ekg {
+        uses[i] = Use::Conditioned(Role::Ekg);
+    }
+    for role in &CONDITIONED[1..] {
+        if let Some(i) =
+            (0..channels.len()).find(|&i| channels[i].1 == *role && uses[i] == Use::Dropped)
+        {
+            uses[i] = Use::Conditioned(*role);
+        }
+    }
+    if let Some(i) = (0..channels.len()).find(|&i| channels[i].1 == Role::Ttl) {
+        if uses[i] == Use::Dropped {
+            uses[i] = Use::Sync;
+        }
+    }
+    for (i, (name, role)) in channels.iter().enumerate() {
+        if *role == Role::Other
+            && name.to_ascii_lowercase().starts_with("acc")
+            && uses[i] == Use::Dropped
+        {
+            uses[i] = Use::Motion;
+        }
+    }
+    Ok(uses)
+}
+
+/// QRS detection needs the EKG sampled at 51 Hz or more.
+fn check_ekg_rate(
+    channel: &Channel,
+    options: &ProcessOptions,
+    source: &std::path::Path,
+) -> Result<(), SignalError> {
+    if channel.rate_hz >= 2.0 * options.ekg_band_hz.1.min(25.0) + 1.0 {
+        return Ok(());
+    }
+    Err(SignalError::Channel {
+        path: source.to_path_buf(),
+        channel: channel.name.clone(),
+        message: format!(
+            "{} Hz is too slow for QRS detection (needs at least 51 Hz)",
+            channel.rate_hz
+        ),
+    })
+}
+
+/// One channel prepared as its samples arrive: repaired, then decimated.
+#[derive(Debug, Clone)]
+pub struct ChannelPreparation {
+    role: Role,
+    /// The channel's name, unit, start and work rate; its samples come at `finish`.
+    channel: Channel,
+    repair: Result<StreamingRepair, Unusable>,
+    decimator: Decimator,
+}
+
+impl ChannelPreparation {
+    /// `channel` describes the channel as recorded (its samples are not used) and `extent`
+    /// is what a first pass over it found.
+    pub fn new(
+        role: Role,
+        channel: &Channel,
+        extent: Extent,
+        options: &ProcessOptions,
+        source: &std::path::Path,
+    ) -> Result<Self, SignalError> {
+        if role == Role::Ekg {
+            check_ekg_rate(channel, options, source)?;
+        }
+        let factor = decimation_factor(role, channel.rate_hz);
+        let described = Channel {
+            samples: Vec::new(),
+            ..channel.clone()
+        };
+        let repair = extent
+            .check(channel.rate_hz, min_seconds(role))
+            .map(|()| StreamingRepair::new(described.clone(), extent));
+        Ok(ChannelPreparation {
+            role,
+            channel: Channel {
+                rate_hz: channel.rate_hz / factor as f64,
+                ..described
+            },
+            repair,
+            decimator: Decimator::new(factor, channel.rate_hz),
+        })
+    }
+
+    pub fn push(&mut self, v: f64) {
+        if let Ok(repair) = &mut self.repair {
+            let decimator = &mut self.decimator;
+            repair.push(v, &mut |r| decimator.push_one(r));
+        }
+    }
+
+    pub fn finish(self) -> PreparedChannel {
+        let ChannelPreparation {
+            role,
+            mut channel,
+            repair,
+            mut decimator,
+        } = self;
+        let repair = repair.and_then(|r| r.finish(&mut |v| decimator.push_one(v)));
+        if repair.is_ok() {
+            channel.samples = decimator.finish();
+        }
+        PreparedChannel {
+            role,
+            channel,
+            repair,
+        }
+    }
+}
+
+impl PreparedCapture {
+    /// Prepare a capture already in memory (channels in parallel while that stays small).
+    pub fn from_capture(capture: &Capture, options: &ProcessOptions) -> Result<Self, SignalError> {
+        let described: Vec<(&str, Role)> = capture
+            .channels
+            .iter()
+            .map(|c| (c.name.as_str(), c.role))
+            .collect();
+        let uses = plan_uses(&described, options, &capture.source)?;
+        let conditioned: Vec<(Role, &Channel)> = CONDITIONED
+            .iter()
+            .filter_map(|role| {
+                let i = uses.iter().position(|u| *u == Use::Conditioned(*role))?;
+                Some((*role, &capture.channels[i]))
+            })
+            .collect();
+        let prepare = |(role, channel): &(Role, &Channel)| {
+            let mut extent = Extent::default();
+            channel.samples.iter().for_each(|&v| extent.add(v));
+            let mut preparation =
+                ChannelPreparation::new(*role, channel, extent, options, &capture.source)?;
+            for &v in &channel.samples {
+                preparation.push(v);
+            }
+            Ok::<_, SignalError>(preparation.finish())
+        };
+        let total: usize = conditioned.iter().map(|(_, c)| c.samples.len()).sum();
+        let channels: Vec<PreparedChannel> = if total <= PARALLEL_SAMPLE_LIMIT {
+            use rayon::prelude::*;
+            conditioned
+                .par_iter()
+                .map(prepare)
+                .collect::<Result<_, _>>()?
+        } else {
+            conditioned.iter().map(prepare).collect::<Result<_, _>>()?
+        };
+        let mut events = capture.events.clone();
+        if capture.event(EventKind::MocapStart).is_none() {
+            let ttl = uses.iter().position(|u| *u == Use::Sync);
+            if let Some(t) = ttl.and_then(|i| {
+                crate::events::rising_edge(&capture.channels[i], options.ttl_threshold_v)
+            }) {
+                events.push(ttl_event(t));
+            }
+        }
+        Ok(PreparedCapture {
+            source: capture.source.clone(),
+            format: capture.format.clone(),
+            events,
+            end_s: capture.end_s(),
+            channels,
+            motion: uses
+                .iter()
+                .zip(&capture.channels)
+                .filter(|(u, _)| **u == Use::Motion)
+                .map(|(_, c)| c.clone())
+                .collect(),
+            has_conditionable: capture
+                .channels
+                .iter()
+                .any(|c| !matches!(c.role, Role::Other | Role::Ttl)),
+        })
+    }
+
+    pub fn channel(&self, role: Role) -> Option<&PreparedChannel> {
+        self.channels.iter().find(|c| c.role == role)
+    }
+
+    pub fn event(&self, kind: EventKind) -> Option<&Event> {
+        self.events.iter().find(|e| e.kind == kind)
+    }
+}
+
+/// The mocap start found on the TTL line.
+pub fn ttl_event(time_s: f64) -> Event {
+    Event {
+        time_s,
+        kind: EventKind::MocapStart,
+        label: "TTL rising edge".into(),
+    }
+}
+
+/// A capture prepared as a streaming reader goes through it a second time, its channels'
+/// samples arriving in order (interleaved or not), after a first pass found each
+/// channel's [`Extent`].
+#[derive(Debug)]
+pub struct CapturePreparation {
+    source: PathBuf,
+    channels: Vec<Channel>,
+    sinks: Vec<Sink>,
+}
+
+/// Where one channel's samples go.
+#[derive(Debug)]
+enum Sink {
+    Prepare(Box<ChannelPreparation>),
+    Sync(RisingEdge),
+    Keep(Vec<f64>),
+    Drop,
+}
+
+impl CapturePreparation {
+    /// `channels` as recorded (without samples) and what the first pass found of each.
+    pub fn new(
+        channels: Vec<Channel>,
+        extents: &[Extent],
+        source: &std::path::Path,
+        read: &ReadOptions,
+        process: &ProcessOptions,
+    ) -> Result<Self, SignalError> {
+        let names: Vec<(&str, Role)> = channels.iter().map(|c| (c.name.as_str(), c.role)).collect();
+        let uses = plan_uses(&names, process, source)?;
+        let mut sinks = Vec::with_capacity(uses.len());
+        for ((use_, channel), extent) in uses.iter().zip(&channels).zip(extents) {
+            sinks.push(match use_ {
+                Use::Conditioned(role) => Sink::Prepare(Box::new(ChannelPreparation::new(
+                    *role, channel, *extent, process, source,
+                )?)),
+                Use::Sync => Sink::Sync(RisingEdge::new(read.ttl_threshold_v)),
+                Use::Motion => Sink::Keep(Vec::with_capacity(extent.samples)),
+                Use::Dropped => Sink::Drop,
+            });
+        }
+        Ok(CapturePreparation {
+            source: source.to_path_buf(),
+            channels,
+            sinks,
+        })
+    }
+
+    /// The next sample of channel `channel`.
+    pub fn push(&mut self, channel: usize, v: f64) {
+        match &mut self.sinks[channel] {
+            Sink::Prepare(p) => p.push(v),
+            Sink::Sync(edge) => {
+                edge.push(v);
+            }
+            Sink::Keep(samples) => samples.push(v),
+            Sink::Drop => {}
+        }
+    }
+
+    /// The prepared capture, with the recording's own events and end; the options every
+    /// reader applies (exercise override, mocap start from the TTL edge) are applied here.
+    pub fn finish(
+        self,
+        format: &str,
+        mut events: Vec<Event>,
+        end_s: f64,
+        read: &ReadOptions,
+    ) -> PreparedCapture {
+        let mut prepared = Vec::new();
+        let mut motion = Vec::new();
+        let mut ttl_edge = None;
+        let has_conditionable = self
+            .channels
+            .iter()
+            .any(|c| !matches!(c.role, Role::Other | Role::Ttl));
+        for (sink, channel) in self.sinks.into_iter().zip(self.channels) {
+            match sink {
+                Sink::Prepare(p) => prepared.push(p.finish()),
+                Sink::Sync(edge) => ttl_edge = edge.time_s(channel.start_s, channel.rate_hz),
+                Sink::Keep(samples) => motion.push(Channel { samples, ..channel }),
+                Sink::Drop => {}
+            }
+        }
+        prepared.sort_by_key(|c| CONDITIONED.iter().position(|r| *r == c.role));
+        crate::readers::apply_common_events(&mut events, || ttl_edge, read);
+        PreparedCapture {
+            source: self.source,
+            format: format.into(),
+            events,
+            end_s,
+            channels: prepared,
+            motion,
+            has_conditionable,
+        }
+    }
+}
+
+/// Above this many samples in all (about 13 minutes of five channels at 2048 Hz) channels
+/// are prepared one after another, so an hour-long capture in memory is not also held as
+/// five repaired copies at once.
+const PARALLEL_SAMPLE_LIMIT: usize = 8_000_000;
