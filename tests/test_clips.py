@@ -17,6 +17,12 @@ ANIMATED = [
     ("/Character/FatigueAnatomy/Heart", "points"),
     ("/Character/FatigueSweatDroplets", "points"),
     ("/Character/FatigueSweatDroplets", "widths"),
+    # Face weights: a clip set on the SkelAnimation beside the motion layer's.
+    ("/Character/FatigueAnimation", "blendShapeWeights"),
+    # State: clips on the root prim, above every prim listed before.
+    *[("/Character", f"fatigue:{name}") for name in (
+        "heartRate", "respirationRate", "lungVolume", "heartVolume", "flush", "sweat",
+        "activeSweatGlands", "skinTemperature", "exertion", "mouthOpen", "nostrilFlare")],
 ]
 
 
@@ -58,7 +64,8 @@ def single(synth_capture, tmp_path_factory):
 def test_clipped_equals_single_layer(synth_capture, single, tmp_path):
     out = tmp_path / "clipped"
     author(synth_capture, out, "--chunk-frames", "10")
-    assert (out / "clips" / "chest.0000.usdc").exists() and (out / "clips" / "chest.manifest.usda").exists()
+    for layer in ("chest", "state", "face"):
+        assert (out / "clips" / f"{layer}.0000.usdc").exists() and (out / "clips" / f"{layer}.manifest.usda").exists()
     assert_same_values(composed(single), composed(out))
     assert "passed" in fatigue_usd("validate", str(out / "shot.usda")).stdout
 
@@ -73,6 +80,22 @@ def test_farm_chunks_then_assemble_equal_single_layer(synth_capture, single, tmp
     assert not (out / "shot.usda").exists(), "chunk runs write only chunks"
     author(synth_capture, out, "--chunk-frames", "20", "--assemble")
     assert_same_values(composed(single), composed(out))
+
+
+def test_farm_assembles_with_blend_shape_chest(synth_capture, tmp_path):
+    """--chest blendshapes writes the chest layer whole, so --assemble wants no chest chunks."""
+    single, out = tmp_path / "single", tmp_path / "farm"
+    author(synth_capture, single, "--chest", "blendshapes", "--chunk-frames", "0")
+    frames = int(composed(single).GetEndTimeCode()) + 1
+    for start in range(0, frames, 40):
+        author(synth_capture, out, "--chest", "blendshapes", "--chunk-frames", "40", "--frames", f"{start}:{min(start + 40, frames)}")
+    author(synth_capture, out, "--chest", "blendshapes", "--chunk-frames", "40", "--assemble")
+    assert not list((out / "clips").glob("chest.*"))
+    stage_a, stage_b = composed(single), composed(out)
+    weights_a = stage_a.GetPrimAtPath("/Character/FatigueAnimation").GetAttribute("blendShapeWeights")
+    weights_b = stage_b.GetPrimAtPath("/Character/FatigueAnimation").GetAttribute("blendShapeWeights")
+    for t in range(frames):
+        np.testing.assert_array_equal(np.asarray(weights_a.Get(t)), np.asarray(weights_b.Get(t)), err_msg=f"at {t}")
 
 
 def test_assemble_with_a_missing_chunk_is_a_clear_error(synth_capture, tmp_path):

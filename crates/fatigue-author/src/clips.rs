@@ -1,8 +1,9 @@
 //! Heavy time samples in value clips, so memory stays flat however long the take.
 //!
 //! An Sdf layer holds every sample until it is saved, so a 60-minute take of 10,000 points
-//! (13 GB) cannot live in one layer. Heavy layers (chest, anatomy, droplets, skin, and the
-//! motion layer's joint samples) write their samples into chunk layers
+//! (13 GB) cannot live in one layer. Heavy layers (chest, anatomy, droplets, skin), and the
+//! per-frame samples of the others (motion's joints, face's weights, state's fatigue:*
+//! values), write their samples into chunk layers
 //! `clips/<layer>.<k>.usdc` of `chunk_frames` frames each, each saved and released before
 //! the next, and the layer itself carries only static data
 //! plus UsdClipsAPI metadata (with a manifest) pointing at the chunks. Each chunk also holds

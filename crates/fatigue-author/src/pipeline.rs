@@ -5,7 +5,7 @@
 use crate::layers::{self, anatomy, chest, droplets, face, motion, skin, state, ShotBasics};
 use crate::output::{relative_asset_path, StagedOutput};
 use crate::shot;
-use fatigue_motion::SkelAnimation;
+use fatigue_motion::{FirstFrames, JointPoses};
 use fatigue_physiology::{Model, ParamOptions, Profile};
 use fatigue_pxr::{with_pxr, Pxr};
 use fatigue_rig::regions::{find_regions, MeshRegions, RegionConfig};
@@ -231,17 +231,18 @@ fn input_record(path: &Path) -> serde_json::Value {
     })
 }
 
-/// The animation the shot plays, at `fps`.
+/// The animation the shot plays, at `fps`: a procedural take is computed frame by frame as
+/// the motion layer is written (never held whole); a BVH take is retargeted in memory.
 fn build_motion(
     pxr_character: &Character,
     source: &MotionSource,
     fps: Option<f64>,
-) -> Result<Option<SkelAnimation>, AuthorError> {
+) -> Result<Option<Box<dyn JointPoses>>, AuthorError> {
     let Some(skeleton) = pxr_character.skeletons.first() else {
         return Ok(None);
     };
     Ok(Some(match source {
-        MotionSource::Rest => motion::rest_pose(skeleton),
+        MotionSource::Rest => Box::new(motion::rest_pose(skeleton)),
         MotionSource::Bvh { path, .. } if has_extension(path, "c3d") => {
             return Err(input_err!("{}: a C3D holds markers, not a skeleton to retarget; give it as --markers (and a BVH of the same take as --mocap)", path.display()));
         }
@@ -269,18 +270,18 @@ fn build_motion(
                 frame_count: None,
                 ..Default::default()
             };
-            fatigue_motion::retarget::retarget(
+            Box::new(fatigue_motion::retarget::retarget(
                 &bvh,
                 skeleton,
                 pxr_character.up_axis,
                 pxr_character.meters_per_unit,
                 &map,
                 &options,
-            )?
+            )?)
         }
-        MotionSource::Procedural(options) => {
-            fatigue_motion::procedural::generate(skeleton, options)
-        }
+        MotionSource::Procedural(options) => Box::new(
+            fatigue_motion::procedural::ProceduralMotion::new(skeleton, options),
+        ),
     }))
 }
 
@@ -322,7 +323,7 @@ fn author_with(
     let has_mocap = !matches!(request.motion, MotionSource::Rest);
     let fps = request
         .fps
-        .or_else(|| animation.as_ref().filter(|_| has_mocap).map(|a| a.fps))
+        .or_else(|| animation.as_ref().filter(|_| has_mocap).map(|a| a.fps()))
         .unwrap_or(24.0);
     let capture_frames = ((features.duration_s - offset_s).max(0.0) * fps).floor() as usize;
     let frame_count = match (&animation, has_mocap) {
@@ -359,16 +360,16 @@ fn author_with(
 
     // state: FatigueAPI on the root.
     let root_prim = character.root.clone();
-    if writes_layers {
-        state::write(
-            pxr,
-            &staged.path("state.usda"),
-            &basics,
-            &root_prim,
-            &params,
-            model_token(request.model),
-        )?;
-    }
+    state::write(
+        pxr,
+        &mut staged,
+        "state.usda",
+        &basics,
+        &root_prim,
+        &params,
+        model_token(request.model),
+        &plan,
+    )?;
     sublayers.push("state.usda".into());
     interrupt_point()?;
 
@@ -390,17 +391,17 @@ fn author_with(
                 }
             }
         }
-        if writes_layers {
-            face_channels = face::write(
-                pxr,
-                &staged.path("face.usda"),
-                &basics,
-                skel_root,
-                &character.meshes,
-                &added,
-                &params,
-            )?;
-        }
+        face_channels = face::write(
+            pxr,
+            &mut staged,
+            "face.usda",
+            &basics,
+            skel_root,
+            &character.meshes,
+            &added,
+            &params,
+            &plan,
+        )?;
         face_added = added
             .iter()
             .map(|a| {
@@ -657,11 +658,12 @@ fn author_with(
     // Whether the joint samples went into clips (a static pose has none).
     let mut motion_chunked = false;
     if let (Some(skel_root), Some(mut animation)) = (&skel_root, animation) {
-        truncate_animation(&mut animation, frame_count);
-        motion_chunked = animation.frame_count() > 1;
+        // A take longer than the capture plays only while the capture lasts.
+        let mut shot_motion = FirstFrames::new(animation.as_mut(), frame_count);
+        motion_chunked = shot_motion.frame_count() > 1;
         let progress = progress_bar(
             request.show_progress,
-            animation.frame_count() as u64,
+            shot_motion.frame_count() as u64,
             "motion",
         );
         motion::write(
@@ -670,7 +672,7 @@ fn author_with(
             "motion.usdc",
             &basics,
             skel_root,
-            &animation,
+            &mut shot_motion,
             &plan,
             &progress,
         )?;
@@ -734,7 +736,10 @@ fn author_with(
                 .iter()
                 .map(String::as_str)
                 .filter(|l| {
-                    ["skin.usdc", "chest.usdc", "anatomy.usdc", "droplets.usdc"].contains(l)
+                    ["state.usda", "face.usda", "skin.usdc", "anatomy.usdc", "droplets.usdc"]
+                        .contains(l)
+                        // `--chest blendshapes` writes its layer whole, without chunks.
+                        || (*l == "chest.usdc" && request.chest == ChestMode::Points)
                         || (*l == "motion.usdc" && motion_chunked)
                 })
                 .collect();
@@ -822,7 +827,7 @@ fn check_chunks_present(
 ) -> Result<(), AuthorError> {
     if plan.only_frames.as_ref().is_some_and(|r| r.is_empty()) {
         for layer in chunked_layers {
-            let name = layer.trim_end_matches(".usdc");
+            let name = layer.split_once('.').map_or(*layer, |(stem, _)| stem);
             for (k, chunk) in plan.chunks().iter().enumerate() {
                 let file = out.join(crate::clips::chunk_name(name, k));
                 if !file.exists() {
@@ -876,14 +881,6 @@ fn model_token(model: Model) -> &'static str {
 /// dropping its StagedOutput removes the staging folder after the last write.
 fn interrupt_point() -> Result<(), AuthorError> {
     crate::output::check_interrupted().map_err(|e| AuthorError::Input(e.to_string()))
-}
-
-fn truncate_animation(a: &mut SkelAnimation, frames: usize) {
-    if a.frame_count() > frames && a.frame_count() > 1 {
-        a.translations.truncate(frames);
-        a.rotations.truncate(frames);
-        a.scales.truncate(frames);
-    }
 }
 
 /// The joint the rib cage hangs on: the procedural "Chest", Rigify "spine_003",

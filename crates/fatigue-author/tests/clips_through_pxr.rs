@@ -1,6 +1,7 @@
-//! The SkelAnimation's joint samples in value clips compose, through UsdSkel, to exactly the
-//! joint transforms a single motion layer gives, and the face's blend-shape weights on the
-//! same prim still resolve.
+//! Value clips on nested prims of one take compose to exactly what single layers give: the
+//! SkelAnimation's joint samples (motion) and blend-shape weights (face), two clip sets on
+//! the same prim, read through UsdSkel; the state layer's fatigue:* samples, whose clips sit
+//! on the root prim above both; and the chest points on the mesh below it.
 
 mod common;
 
@@ -31,19 +32,69 @@ fn request(chunk_frames: usize, out: &Path) -> AuthorRequest {
     request
 }
 
-/// Per frame, every joint's local transform as UsdSkel computes it (16 doubles a joint).
-fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
+const FATIGUE_ATTRIBUTES: [&str; 11] = [
+    "fatigue:heartRate",
+    "fatigue:respirationRate",
+    "fatigue:lungVolume",
+    "fatigue:heartVolume",
+    "fatigue:flush",
+    "fatigue:sweat",
+    "fatigue:activeSweatGlands",
+    "fatigue:skinTemperature",
+    "fatigue:exertion",
+    "fatigue:mouthOpen",
+    "fatigue:nostrilFlare",
+];
+
+/// What the composed shot says at one time, each part flattened to doubles.
+#[derive(Debug, PartialEq)]
+struct Composed {
+    /// Every joint's local transform as UsdSkel computes it (16 doubles a joint).
+    joints: Vec<f64>,
+    blend_shape_weights: Vec<f64>,
+    fatigue: Vec<f64>,
+    chest_points: Vec<f64>,
+}
+
+impl Composed {
+    fn parts(&self) -> [(&'static str, &[f64]); 4] {
+        [
+            ("joint transforms", &self.joints),
+            ("blendShapeWeights", &self.blend_shape_weights),
+            ("fatigue:*", &self.fatigue),
+            ("chest points", &self.chest_points),
+        ]
+    }
+}
+
+/// `attribute.Get(t)`.
+fn value_at<'py>(attribute: &Bound<'py, PyAny>, t: f64) -> Bound<'py, PyAny> {
+    attribute.call_method1("Get", (t,)).unwrap()
+}
+
+/// The composed shot at every frame, then at every half frame (interpolation across seams).
+fn composed(shot: &Path) -> Vec<(f64, Composed)> {
     fatigue_pxr::with_pxr(|pxr| {
         let skel = pxr.module("pxr.UsdSkel").unwrap();
         let stage = common::open_stage(pxr, shot);
-        let prim = stage
-            .call_method1("GetPrimAtPath", ("/Character/FatigueAnimation",))
-            .unwrap();
-        // The face layer's blend-shape weights live on the same prim, outside the clips.
-        let weights = prim
+        let prim_at = |path: &str| stage.call_method1("GetPrimAtPath", (path,)).unwrap();
+        let anim_prim = prim_at("/Character/FatigueAnimation");
+        let weights = anim_prim
             .call_method1("GetAttribute", ("blendShapeWeights",))
             .unwrap();
-        let anim = skel.getattr("Animation").unwrap().call1((&prim,)).unwrap();
+        let root = prim_at("/Character");
+        let fatigue: Vec<_> = FATIGUE_ATTRIBUTES
+            .iter()
+            .map(|name| root.call_method1("GetAttribute", (*name,)).unwrap())
+            .collect();
+        let points = prim_at("/Character/Body")
+            .call_method1("GetAttribute", ("points",))
+            .unwrap();
+        let anim = skel
+            .getattr("Animation")
+            .unwrap()
+            .call1((&anim_prim,))
+            .unwrap();
         let query = skel
             .getattr("Cache")
             .unwrap()
@@ -57,8 +108,19 @@ fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
             .unwrap()
             .extract()
             .unwrap();
+        let doubles = |value: Bound<'_, PyAny>, what: &str, t: f64| -> Vec<f64> {
+            assert!(!value.is_none(), "{what} at {t}");
+            pxr.np
+                .getattr("ascontiguousarray")
+                .unwrap()
+                .call1((value, "float64"))
+                .unwrap()
+                .call_method0("ravel")
+                .unwrap()
+                .extract::<Vec<f64>>()
+                .unwrap()
+        };
         let frames = (0..=end as usize).map(|f| f as f64);
-        // Half frames too: interpolation across chunk seams.
         let halves = (0..end as usize).map(|f| f as f64 + 0.5);
         Ok(frames
             .chain(halves)
@@ -66,25 +128,24 @@ fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
                 let xforms = query
                     .call_method1("ComputeJointLocalTransforms", (t,))
                     .unwrap();
-                let flat = pxr
-                    .np
-                    .getattr("ascontiguousarray")
-                    .unwrap()
-                    .call1((xforms, "float64"))
-                    .unwrap()
-                    .call_method0("ravel")
-                    .unwrap();
-                let mut values = flat.extract::<Vec<f64>>().unwrap();
-                let w = weights.call_method1("Get", (t,)).unwrap();
-                assert!(!w.is_none(), "blend-shape weights at {t}");
-                let w = pxr
-                    .np
-                    .getattr("ascontiguousarray")
-                    .unwrap()
-                    .call1((w, "float64"))
-                    .unwrap();
-                values.extend(w.extract::<Vec<f64>>().unwrap());
-                values
+                let state = FATIGUE_ATTRIBUTES
+                    .iter()
+                    .zip(&fatigue)
+                    .map(|(name, attr)| {
+                        let value = value_at(attr, t);
+                        assert!(!value.is_none(), "{name} at {t}");
+                        value.extract::<f64>().unwrap()
+                    })
+                    .collect();
+                (
+                    t,
+                    Composed {
+                        joints: doubles(xforms, "joint transforms", t),
+                        blend_shape_weights: doubles(value_at(&weights, t), "blendShapeWeights", t),
+                        fatigue: state,
+                        chest_points: doubles(value_at(&points, t), "chest points", t),
+                    },
+                )
             })
             .collect())
     })
@@ -92,43 +153,54 @@ fn joint_transforms(shot: &Path) -> Vec<Vec<f64>> {
 }
 
 #[test]
-fn joint_motion_in_value_clips_equals_one_layer() {
+fn clips_on_nested_prims_equal_single_layers() {
     let single_dir = tempfile::tempdir().unwrap();
     let clipped_dir = tempfile::tempdir().unwrap();
     let single = shot(0, &single_dir.path().join("shot"));
     let clipped = shot(7, &clipped_dir.path().join("shot"));
     let clips = clipped_dir.path().join("shot/clips");
-    assert!(clips.join("motion.0000.usdc").exists());
-    assert!(clips.join("motion.manifest.usda").exists());
+    for layer in ["motion", "face", "state", "chest"] {
+        assert!(clips.join(format!("{layer}.0000.usdc")).exists(), "{layer}");
+        assert!(
+            clips.join(format!("{layer}.manifest.usda")).exists(),
+            "{layer}"
+        );
+    }
     assert!(!single_dir.path().join("shot/clips").exists());
 
-    let a = joint_transforms(&single);
-    let b = joint_transforms(&clipped);
+    let a = composed(&single);
+    let b = composed(&clipped);
     assert_eq!(a.len(), b.len());
     assert!(a.len() > 2 * 40, "{} times", a.len());
-    let frames = a.len().div_ceil(2);
-    let mut moved = false;
-    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
-        assert_eq!(x.len(), y.len());
-        if k < frames {
-            // On frames the samples themselves: exact.
-            assert_eq!(x, y, "time index {k}");
-        } else {
-            // Between frames USD interpolates in clip time vs stage time.
-            for (p, q) in x.iter().zip(y) {
-                assert!(
-                    (p - q).abs() <= 1e-5 * p.abs().max(1.0),
-                    "time index {k}: {p} vs {q}"
-                );
+    for ((t, x), (_, y)) in a.iter().zip(&b) {
+        for ((what, p), (_, q)) in x.parts().into_iter().zip(y.parts()) {
+            assert_eq!(p.len(), q.len(), "{what} at {t}");
+            if t.fract() == 0.0 {
+                // On frames the samples themselves: exact.
+                assert_eq!(p, q, "{what} at {t}");
+            } else {
+                // Between frames USD interpolates in clip time vs stage time.
+                for (u, v) in p.iter().zip(q) {
+                    assert!(
+                        (u - v).abs() <= 1e-5 * u.abs().max(1.0),
+                        "{what} at {t}: {u} vs {v}"
+                    );
+                }
             }
         }
-        moved |= x != &a[0];
     }
-    assert!(moved, "the joints move, so the comparison compares motion");
+    // Each part changes over the take, so the comparison compares animation.
+    let first = &a[0].1;
+    for (k, (what, values)) in first.parts().into_iter().enumerate() {
+        assert!(
+            a.iter().any(|(_, c)| c.parts()[k].1 != values),
+            "{what} never changes"
+        );
+    }
 }
 
 #[test]
-fn assembling_without_a_motion_chunk_is_a_clear_error() {
+fn assembling_without_a_motion_state_or_face_chunk_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("shot");
     // Frames 0..7 only: the first chunk of every chunked layer, motion's among them.
@@ -140,11 +212,18 @@ fn assembling_without_a_motion_chunk_is_a_clear_error() {
     assemble.part = RunPart::Assemble;
     let message = author(&assemble).unwrap_err().to_string();
     assert!(message.contains(".0001.usdc: missing"), "{message}");
-    // Every other chunk, then the assembly goes through.
+    // Every other chunk; then a chunk missing from any of these layers is named, and with
+    // all of them there the assembly goes through.
     let mut rest = request(7, &out);
     rest.part = RunPart::Chunks(7..usize::MAX);
     author(&rest).unwrap();
-    std::fs::remove_file(out.join("clips/motion.0001.usdc")).unwrap();
-    let message = author(&assemble).unwrap_err().to_string();
-    assert!(message.contains("motion.0001.usdc: missing"), "{message}");
+    for layer in ["motion", "state", "face"] {
+        let chunk = format!("clips/{layer}.0001.usdc");
+        let kept = std::fs::read(out.join(&chunk)).unwrap();
+        std::fs::remove_file(out.join(&chunk)).unwrap();
+        let message = author(&assemble).unwrap_err().to_string();
+        assert!(message.contains(&format!("{chunk}: missing")), "{message}");
+        std::fs::write(out.join(&chunk), kept).unwrap();
+    }
+    author(&assemble).unwrap();
 }

@@ -15,6 +15,7 @@ use fatigue_rig::Skeleton;
 use crate::animation::SkelAnimation;
 use crate::fk::RestPose;
 use crate::jointmap::{Preset, Role};
+use crate::poses::{FramePose, JointPoses};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exercise {
@@ -76,54 +77,104 @@ const ARMS_DOWN_DEG: f64 = -75.0;
 
 /// Motion for `skeleton` (the procedural character's joint names; unknown joints stay at rest)
 /// over idle + exercise + cooldown seconds, sampled at `options.fps`, every joint every frame.
+/// The whole take in memory: [`ProceduralMotion`] gives the same frames one at a time.
 pub fn generate(skeleton: &Skeleton, options: &MotionOptions) -> SkelAnimation {
-    let fps = if options.fps.is_finite() && options.fps > 0.0 {
-        options.fps
-    } else {
-        30.0
-    };
-    let durations = [options.idle_s, options.exercise_s, options.cooldown_s].map(|d| {
-        if d.is_finite() {
-            d.max(0.0)
-        } else {
-            0.0
-        }
-    });
-    let total_s: f64 = durations.iter().sum();
-    let frame_count = (total_s * fps).round() as usize + 1;
-    let rig = Rig::of(skeleton);
-    let settings = Settings {
-        exercise: options.exercise,
-        start_s: durations[0],
-        length_s: durations[1],
-        cycles_per_s: options.tempo_per_min.max(0.0) / 60.0,
-        reach: options.reach.clamp(0.0, 1.0),
-        depth: options.depth.clamp(0.0, 1.0),
-    };
+    SkelAnimation::from_poses(&mut ProceduralMotion::new(skeleton, options))
+}
 
-    let joint_count = skeleton.joints.len();
-    let mut anim = SkelAnimation {
-        joints: skeleton.joints.clone(),
-        fps,
-        start_frame: 0.0,
-        translations: Vec::with_capacity(frame_count),
-        rotations: Vec::with_capacity(frame_count),
-        scales: vec![vec![Vec3::ONE; joint_count]; frame_count],
-    };
-    for frame in 0..frame_count {
-        let pose = settings.pose_at(frame as f64 / fps);
-        let (translations, mut rotations) = rig.solve(&pose);
-        if let Some(previous) = anim.rotations.last() {
-            for (q, p) in rotations.iter_mut().zip(previous) {
+/// The motion [`generate`] gives, computed frame by frame when asked for.
+///
+/// Each frame's rotations are kept in the hemisphere of the previous frame's (neighbouring
+/// samples never flip sign, which interpolating between them would turn into a spin). That
+/// makes frame f depend on every frame before it: the last frame computed is kept, reading
+/// on from it computes only the frames in between, and reading an earlier one computes again
+/// from frame 0.
+pub struct ProceduralMotion {
+    joints: Vec<String>,
+    fps: f64,
+    frame_count: usize,
+    rig: Rig,
+    settings: Settings,
+    /// The last frame computed and its pose.
+    last: Option<(usize, FramePose)>,
+}
+
+impl ProceduralMotion {
+    pub fn new(skeleton: &Skeleton, options: &MotionOptions) -> Self {
+        let fps = if options.fps.is_finite() && options.fps > 0.0 {
+            options.fps
+        } else {
+            30.0
+        };
+        let durations = [options.idle_s, options.exercise_s, options.cooldown_s].map(|d| {
+            if d.is_finite() {
+                d.max(0.0)
+            } else {
+                0.0
+            }
+        });
+        let total_s: f64 = durations.iter().sum();
+        ProceduralMotion {
+            joints: skeleton.joints.clone(),
+            fps,
+            frame_count: (total_s * fps).round() as usize + 1,
+            rig: Rig::of(skeleton),
+            settings: Settings {
+                exercise: options.exercise,
+                start_s: durations[0],
+                length_s: durations[1],
+                cycles_per_s: options.tempo_per_min.max(0.0) / 60.0,
+                reach: options.reach.clamp(0.0, 1.0),
+                depth: options.depth.clamp(0.0, 1.0),
+            },
+            last: None,
+        }
+    }
+
+    /// Frame `frame`, its rotations in the hemispheres of `previous` (frame - 1; None for frame 0).
+    fn compute(&self, frame: usize, previous: Option<&FramePose>) -> FramePose {
+        let pose = self.settings.pose_at(frame as f64 / self.fps);
+        let (translations, mut rotations) = self.rig.solve(&pose);
+        if let Some(previous) = previous {
+            for (q, p) in rotations.iter_mut().zip(&previous.rotations) {
                 if q.dot(*p) < 0.0 {
                     *q = -*q;
                 }
             }
         }
-        anim.translations.push(translations);
-        anim.rotations.push(rotations);
+        FramePose {
+            translations,
+            rotations,
+            scales: vec![Vec3::ONE; self.joints.len()],
+        }
     }
-    anim
+}
+
+impl JointPoses for ProceduralMotion {
+    fn joints(&self) -> &[String] {
+        &self.joints
+    }
+    fn fps(&self) -> f64 {
+        self.fps
+    }
+    fn start_frame(&self) -> f64 {
+        0.0
+    }
+    fn frame_count(&self) -> usize {
+        self.frame_count
+    }
+    fn read_frame(&mut self, frame: usize, pose: &mut FramePose) {
+        let (mut at, mut computed) = match self.last.take() {
+            Some((at, computed)) if at <= frame => (at, computed),
+            _ => (0, self.compute(0, None)),
+        };
+        while at < frame {
+            at += 1;
+            computed = self.compute(at, Some(&computed));
+        }
+        pose.clone_from(&computed);
+        self.last = Some((at, computed));
+    }
 }
 
 struct Settings {

@@ -5,8 +5,8 @@ mod common;
 use glam::DVec3;
 
 use fatigue_motion::fk::world_transforms;
-use fatigue_motion::procedural::{generate, Exercise, MotionOptions};
-use fatigue_motion::SkelAnimation;
+use fatigue_motion::procedural::{generate, Exercise, MotionOptions, ProceduralMotion};
+use fatigue_motion::{FirstFrames, FramePose, JointPoses, SkelAnimation};
 use fatigue_rig::Skeleton;
 
 fn positions(skeleton: &Skeleton, anim: &SkelAnimation, frame: usize) -> Vec<DVec3> {
@@ -263,4 +263,93 @@ fn works_on_fatigue_rigs_procedural_skeleton() {
             "frame {f}: the foot slides"
         );
     }
+}
+
+/// A pose's values bit for bit (a sign flip of a quaternion counts).
+fn pose_bits(
+    translations: &[glam::Vec3],
+    rotations: &[glam::Quat],
+    scales: &[glam::Vec3],
+) -> Vec<u32> {
+    let vectors = translations.iter().chain(scales).flat_map(|v| v.to_array());
+    let quaternions = rotations.iter().flat_map(|q| q.to_array());
+    vectors.chain(quaternions).map(f32::to_bits).collect()
+}
+
+/// Read in any order, the frames are those of the take read in order (`generate`), bit for
+/// bit: the rotations' sign continuity survives jumps.
+#[test]
+fn frames_computed_on_demand_equal_the_generated_take_in_any_order() {
+    let skeleton = common::procedural_style_skeleton();
+    for exercise in [
+        Exercise::JumpingJacks,
+        Exercise::Squats,
+        Exercise::StairStepping,
+    ] {
+        let opts = MotionOptions {
+            fps: 12.0,
+            ..options(exercise)
+        };
+        let baked = generate(&skeleton, &opts);
+        let frames = baked.frame_count();
+        // Each rotation stays in the hemisphere of the previous frame's: what makes a frame
+        // depend on the frames before it.
+        for f in 1..frames {
+            for (q, p) in baked.rotations[f].iter().zip(&baked.rotations[f - 1]) {
+                assert!(q.dot(*p) >= 0.0, "{exercise:?} frame {f}");
+            }
+        }
+        let mut lazy = ProceduralMotion::new(&skeleton, &opts);
+        assert_eq!(lazy.frame_count(), frames);
+        assert_eq!(lazy.joints(), &baked.joints[..]);
+        assert_eq!(
+            (lazy.fps(), lazy.start_frame()),
+            (baked.fps, baked.start_frame)
+        );
+        // Farm chunks out of order (each with the frame just past its end, which the next
+        // chunk starts on), then the whole take backwards, then a frame twice and the ends.
+        let chunks = [60..71, 20..31, 0..11, 30..41, 110..frames];
+        let order: Vec<usize> = chunks
+            .into_iter()
+            .flatten()
+            .chain((0..frames).rev())
+            .chain([5, 5, frames - 1, 0])
+            .collect();
+        let mut pose = FramePose::default();
+        for f in order {
+            lazy.read_frame(f, &mut pose);
+            assert_eq!(
+                pose_bits(&pose.translations, &pose.rotations, &pose.scales),
+                pose_bits(
+                    &baked.translations[f],
+                    &baked.rotations[f],
+                    &baked.scales[f]
+                ),
+                "{exercise:?} frame {f}"
+            );
+        }
+    }
+}
+
+#[test]
+fn first_frames_cuts_a_take_to_the_shot() {
+    let skeleton = common::procedural_style_skeleton();
+    let opts = options(Exercise::Squats);
+    let mut whole = generate(&skeleton, &opts);
+    let frames = whole.frame_count();
+    let mut lazy = ProceduralMotion::new(&skeleton, &opts);
+    assert_eq!(
+        FirstFrames::new(&mut lazy, frames + 10).frame_count(),
+        frames
+    );
+    let mut cut = FirstFrames::new(&mut lazy, 40);
+    assert_eq!(cut.frame_count(), 40);
+    assert_eq!(
+        SkelAnimation::from_poses(&mut cut).rotations,
+        whole.rotations[..40]
+    );
+    assert_eq!(
+        SkelAnimation::from_poses(&mut FirstFrames::new(&mut whole, 40)).translations,
+        whole.translations[..40]
+    );
 }

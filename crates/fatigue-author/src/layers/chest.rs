@@ -263,8 +263,14 @@ pub fn write_blend_shapes_layer(
             };
         }
     };
-    let frames: Vec<usize> = (0..basics.frame_count).collect();
-    motion::author_weights(pxr, &layer, skel_root, &channels, &weights, &frames)?;
+    motion::author_weights(
+        pxr,
+        &layer,
+        skel_root,
+        &channels,
+        &weights,
+        0..basics.frame_count,
+    )?;
     layer.save()?;
     Ok(())
 }

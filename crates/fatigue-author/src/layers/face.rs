@@ -2,16 +2,19 @@
 //!
 //! Uses blend shapes the base already has when their names fit (ARKit-style `jawOpen`,
 //! or `mouthOpen` / `nostrilFlare` variants); otherwise adds two sparse targets built
-//! from the face regions. Weights ride in the character's SkelAnimation.
+//! from the face regions. Weights ride in the character's SkelAnimation (in value clips on
+//! chunked takes).
 
 use super::chest::{author_blend_shapes, ShapeTarget};
-use super::ShotBasics;
+use super::{motion, ShotBasics};
+use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
 use fatigue_physiology::FrameParams;
-use fatigue_pxr::{Pxr, PxrError};
+use fatigue_pxr::{Layer, Pxr, PxrError};
 use fatigue_rig::regions::MeshRegions;
 use fatigue_rig::Mesh;
 use glam::Vec3;
-use std::path::Path;
+use std::ops::Range;
 
 pub const MOUTH_NAMES: [&str; 5] = ["jawOpen", "mouthOpen", "JawOpen", "MouthOpen", "mouth_open"];
 pub const NOSTRIL_NAMES: [&str; 6] = [
@@ -47,40 +50,37 @@ pub struct AddedFace {
 }
 
 /// Author the face layer. `added` are shapes to create; the weights drive every fitting
-/// shape on every mesh (existing and added). `extra_shapes` are other channels that
-/// share the animation (the chest's, in blend-shape mode) and their weights.
+/// shape on every mesh (existing and added). The weights (one array a frame) go into value
+/// clips on chunked takes, like the motion layer's joint samples on the same prim (its own
+/// clip set, whose manifest holds only `blendShapeWeights`). Returns the channel names.
+#[allow(clippy::too_many_arguments)]
 pub fn write(
     pxr: &Pxr<'_>,
-    path: &Path,
+    staged: &mut StagedOutput,
+    file: &str,
     basics: &ShotBasics,
     skel_root: &str,
     meshes: &[Mesh],
     added: &[AddedFace],
     params: &FrameParams,
+    plan: &ClipPlan,
 ) -> Result<Vec<String>, PxrError> {
-    let layer = basics.create_layer(pxr, path, "face")?;
-    let mut channel_names: Vec<String> = Vec::new();
-    for (i, mesh) in meshes.iter().enumerate() {
-        let existing: Vec<(String, String)> = mesh
-            .blend_shapes
-            .iter()
-            .map(|b| (b.name.clone(), b.path.clone()))
-            .collect();
-        for (name, _) in &existing {
-            if channel_of(name).is_some() && !channel_names.contains(name) {
-                channel_names.push(name.clone());
-            }
-        }
-        if let Some(add) = added.iter().find(|a| a.mesh == i) {
-            let names = author_blend_shapes(pxr, &layer, &mesh.path, &existing, &add.shapes)?;
-            for n in names.into_iter().filter(|n| channel_of(n).is_some()) {
-                if !channel_names.contains(&n) {
-                    channel_names.push(n);
-                }
-            }
-        }
-    }
+    let channel_names = channel_names(meshes, added);
     let channels: Vec<FaceChannel> = channel_names.iter().filter_map(|n| channel_of(n)).collect();
+    let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
+        for (i, mesh) in meshes.iter().enumerate() {
+            if let Some(add) = added.iter().find(|a| a.mesh == i) {
+                let existing: Vec<(String, String)> = mesh
+                    .blend_shapes
+                    .iter()
+                    .map(|b| (b.name.clone(), b.path.clone()))
+                    .collect();
+                author_blend_shapes(pxr, layer, &mesh.path, &existing, &add.shapes)?;
+            }
+        }
+        motion::declare_channels(pxr, layer, skel_root, &channel_names)?;
+        motion::bind(pxr, layer, skel_root, &motion::animation_path(skel_root))
+    };
     let weights = |f: usize, out: &mut [f32]| {
         for (w, c) in out.iter_mut().zip(&channels) {
             *w = match c {
@@ -90,10 +90,42 @@ pub fn write(
             .clamp(0.0, 1.0);
         }
     };
-    let frames: Vec<usize> = (0..basics.frame_count).collect();
-    super::motion::author_weights(pxr, &layer, skel_root, &channel_names, &weights, &frames)?;
-    layer.save()?;
+    let mut write_samples = |layer: &Layer<'_>, frames: Range<usize>| {
+        let frames = dense_frames(&frames, basics.frame_count);
+        motion::author_channel_weights(pxr, layer, skel_root, channels.len(), &weights, frames)
+    };
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "face",
+        file,
+        plan,
+        &[motion::animation_path(skel_root)],
+        &mut write_static,
+        &mut write_samples,
+    )?;
     Ok(channel_names)
+}
+
+/// The channels the SkelAnimation lists: every mesh's fitting shapes (its own, then those
+/// added to it), each name once.
+fn channel_names(meshes: &[Mesh], added: &[AddedFace]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for (i, mesh) in meshes.iter().enumerate() {
+        let own = mesh.blend_shapes.iter().map(|b| &b.name);
+        let new = added
+            .iter()
+            .find(|a| a.mesh == i)
+            .into_iter()
+            .flat_map(|a| a.shapes.iter().map(|s| &s.name));
+        for name in own.chain(new) {
+            if channel_of(name).is_some() && !names.contains(name) {
+                names.push(name.clone());
+            }
+        }
+    }
+    names
 }
 
 /// Face shapes for meshes that have none that fit: jaw drop under the mouth, nostrils out.

@@ -3,16 +3,18 @@
 //! A skeleton plays one SkelAnimation (FACTS.md, Blender): joint motion lives here (its
 //! samples in value clips on long takes, like the heavy layers: crate::clips) and
 //! the blend-shape channels (face, optional chest shapes) are authored on the same prim
-//! by their own layers. Translations, rotations and scales are always all authored with
-//! the length of `joints` — Hydra 2 drops the geometry otherwise (OpenUSD issue 3873).
+//! by their own layers (the face's weights in a clip set of their own). Translations,
+//! rotations and scales are always all authored with the length of `joints` — Hydra 2
+//! drops the geometry otherwise (OpenUSD issue 3873).
 
 use super::ShotBasics;
 use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
 use crate::output::StagedOutput;
-use fatigue_motion::SkelAnimation;
+use fatigue_motion::{FramePose, JointPoses, SkelAnimation};
 use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Specifier, Value, Variability};
-use glam::{Quat, Vec3};
+use glam::Quat;
 use indicatif::ProgressBar;
+use std::ops::Range;
 
 /// Where the animation prim goes for a SkelRoot.
 pub fn animation_path(skel_root: &str) -> String {
@@ -43,7 +45,8 @@ pub fn rest_pose(skeleton: &fatigue_rig::Skeleton) -> SkelAnimation {
 
 /// The motion layer: the SkelAnimation, its joint samples in value clips when the take is
 /// chunked (they grow with the take like the heavy layers: about 1 KB a frame per 30
-/// joints, 130 MB an hour).
+/// joints, 130 MB an hour). Frames are read from `poses` one at a time, in order within
+/// each chunk, as they are written.
 #[allow(clippy::too_many_arguments)]
 pub fn write(
     pxr: &Pxr<'_>,
@@ -51,18 +54,26 @@ pub fn write(
     file: &str,
     basics: &ShotBasics,
     skel_root: &str,
-    animation: &SkelAnimation,
+    poses: &mut dyn JointPoses,
     plan: &ClipPlan,
     progress: &ProgressBar,
 ) -> Result<(), PxrError> {
     let anim = animation_path(skel_root);
-    let frames = animation.frame_count();
+    let frames = poses.frame_count();
     let static_pose = frames <= 1;
     // One pose: defaults in the layer itself, nothing to chunk.
     let plan = ClipPlan {
         chunk_frames: if static_pose { 0 } else { plan.chunk_frames },
         ..plan.clone()
     };
+    // Read up front what the static part needs, so the sample writer alone reads frames.
+    let joints = poses.joints().to_vec();
+    let start_frame = poses.start_frame();
+    let only_pose = (frames == 1).then(|| {
+        let mut pose = FramePose::default();
+        poses.read_frame(0, &mut pose);
+        pose
+    });
     let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
         declare(pxr, layer, &anim, Specifier::Def)?;
         layer.attribute_with_default(
@@ -74,21 +85,23 @@ pub fn write(
                 variability: Some(Variability::Uniform),
                 ..Default::default()
             },
-            Value::TokenArray(&animation.joints),
+            Value::TokenArray(&joints),
         )?;
-        if let (true, Some(t), Some(r), Some(sc)) = (
-            static_pose,
-            animation.translations.first(),
-            animation.rotations.first(),
-            animation.scales.first(),
-        ) {
-            layer.set_default(pxr, &anim, "translations", Value::Vec3fArray(t))?;
-            layer.set_default(pxr, &anim, "rotations", Value::QuatfArray(r))?;
-            layer.set_default(pxr, &anim, "scales", Value::Half3Array(sc))?;
+        if let Some(pose) = &only_pose {
+            layer.set_default(
+                pxr,
+                &anim,
+                "translations",
+                Value::Vec3fArray(&pose.translations),
+            )?;
+            layer.set_default(pxr, &anim, "rotations", Value::QuatfArray(&pose.rotations))?;
+            layer.set_default(pxr, &anim, "scales", Value::Half3Array(&pose.scales))?;
         }
         bind(pxr, layer, skel_root, &anim)
     };
-    let mut write_samples = |layer: &Layer<'_>, range: std::ops::Range<usize>| {
+    let mut pose = FramePose::default();
+    let mut rotations: Vec<Quat> = Vec::new();
+    let mut write_samples = |layer: &Layer<'_>, range: Range<usize>| {
         declare(pxr, layer, &anim, Specifier::Over)?;
         if static_pose {
             return Ok(());
@@ -98,15 +111,13 @@ pub fn write(
         let r = layer.attribute_path(pxr, &anim, "rotations")?;
         let s = layer.attribute_path(pxr, &anim, "scales")?;
         for f in range {
-            let time = animation.start_frame + f as f64;
-            layer.set_time_sample(pxr, &t, time, Value::Vec3fArray(&animation.translations[f]))?;
-            let rotations: Vec<Quat> = animation.rotations[f]
-                .iter()
-                .map(|q| q.normalize())
-                .collect();
+            poses.read_frame(f, &mut pose);
+            let time = start_frame + f as f64;
+            layer.set_time_sample(pxr, &t, time, Value::Vec3fArray(&pose.translations))?;
+            rotations.clear();
+            rotations.extend(pose.rotations.iter().map(|q| q.normalize()));
             layer.set_time_sample(pxr, &r, time, Value::QuatfArray(&rotations))?;
-            let scales: &[Vec3] = &animation.scales[f];
-            layer.set_time_sample(pxr, &s, time, Value::Half3Array(scales))?;
+            layer.set_time_sample(pxr, &s, time, Value::Half3Array(&pose.scales))?;
             progress.inc(1);
         }
         Ok(())
@@ -154,29 +165,55 @@ pub fn bind(pxr: &Pxr<'_>, layer: &Layer<'_>, skel_root: &str, anim: &str) -> Re
     layer.relationship(pxr, skel_root, "skel:animationSource", &[anim])
 }
 
-/// Blend-shape channels on the animation prim (one array of names, one of weights per frame).
+/// Blend-shape channels on the animation prim, in one layer: their names, and the weights
+/// (one array a frame) for `frames`.
 pub fn author_weights(
     pxr: &Pxr<'_>,
     layer: &Layer<'_>,
     skel_root: &str,
     names: &[String],
     weights_at: &dyn Fn(usize, &mut [f32]),
-    frames: &[usize],
+    frames: Range<usize>,
+) -> Result<(), PxrError> {
+    declare_channels(pxr, layer, skel_root, names)?;
+    author_channel_weights(pxr, layer, skel_root, names.len(), weights_at, frames)?;
+    bind(pxr, layer, skel_root, &animation_path(skel_root))
+}
+
+/// The animation prim and its blend-shape channel names.
+pub fn declare_channels(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    skel_root: &str,
+    names: &[String],
 ) -> Result<(), PxrError> {
     let anim = animation_path(skel_root);
     layer.prim(pxr, &anim, Specifier::Def, Some("SkelAnimation"))?;
-    let uniform = AttrOptions {
-        variability: Some(Variability::Uniform),
-        ..Default::default()
-    };
     layer.attribute_with_default(
         pxr,
         &anim,
         "blendShapes",
         "token[]",
-        &uniform,
+        &AttrOptions {
+            variability: Some(Variability::Uniform),
+            ..Default::default()
+        },
         Value::TokenArray(names),
-    )?;
+    )
+}
+
+/// `blendShapeWeights` on the animation prim (declared over it when this layer has no spec
+/// for it yet), with `channel_count` weights a frame for `frames` (none: only declared).
+pub fn author_channel_weights(
+    pxr: &Pxr<'_>,
+    layer: &Layer<'_>,
+    skel_root: &str,
+    channel_count: usize,
+    weights_at: &dyn Fn(usize, &mut [f32]),
+    frames: Range<usize>,
+) -> Result<(), PxrError> {
+    let anim = animation_path(skel_root);
+    layer.over(pxr, &anim)?;
     layer.attribute(
         pxr,
         &anim,
@@ -185,10 +222,10 @@ pub fn author_weights(
         &AttrOptions::default(),
     )?;
     let attr = layer.attribute_path(pxr, &anim, "blendShapeWeights")?;
-    let mut w = vec![0.0f32; names.len()];
-    for &f in frames {
+    let mut w = vec![0.0f32; channel_count];
+    for f in frames {
         weights_at(f, &mut w);
         layer.set_time_sample(pxr, &attr, f as f64, Value::FloatArray(&w))?;
     }
-    bind(pxr, layer, skel_root, &anim)
+    Ok(())
 }

@@ -1,9 +1,12 @@
-//! state.usda: `FatigueAPI` applied on the character root, one time sample per frame.
+//! state.usda: `FatigueAPI` applied on the character root, one time sample per frame (in
+//! value clips on chunked takes).
 
 use super::ShotBasics;
+use crate::clips::{dense_frames, write_heavy_layer, ClipPlan};
+use crate::output::StagedOutput;
 use fatigue_physiology::FrameParams;
-use fatigue_pxr::{AttrOptions, Pxr, PxrError, Value, Variability};
-use std::path::Path;
+use fatigue_pxr::{AttrOptions, Layer, Pxr, PxrError, Value, Variability};
+use std::ops::Range;
 
 /// (attribute, unit, values) for every FatigueAPI attribute.
 fn channels(params: &FrameParams) -> Vec<(&'static str, &'static str, &[f32])> {
@@ -22,56 +25,84 @@ fn channels(params: &FrameParams) -> Vec<(&'static str, &'static str, &[f32])> {
     ]
 }
 
+/// The state layer: the API schema, `fatigue:model` and the attribute specs (unit and
+/// provenance in customData) on the root prim; the per-frame samples (11 a frame, 70 MB an
+/// hour in an Sdf layer) in value clips on chunked takes, like the heavy layers
+/// (crate::clips). The clips sit on the root prim, so they reach its descendants too: their
+/// manifest holds only the fatigue:* attributes, so no other layer's attribute is touched.
+#[allow(clippy::too_many_arguments)]
 pub fn write(
     pxr: &Pxr<'_>,
-    path: &Path,
+    staged: &mut StagedOutput,
+    file: &str,
     basics: &ShotBasics,
     root_prim: &str,
     params: &FrameParams,
     model: &str,
+    plan: &ClipPlan,
 ) -> Result<(), PxrError> {
-    let layer = basics.create_layer(pxr, path, "state")?;
-    layer.over(pxr, root_prim)?;
-    layer.prepend_api_schemas(pxr, root_prim, &[fatigue_pxr::schema::API_NAME])?;
-    layer.attribute_with_default(
-        pxr,
-        root_prim,
-        "fatigue:model",
-        "token",
-        &AttrOptions {
-            variability: Some(Variability::Uniform),
-            ..Default::default()
-        },
-        Value::Token(model),
-    )?;
-    for (name, unit, values) in channels(params) {
-        let key = name.trim_start_matches("fatigue:");
-        let provenance = params
-            .provenance
-            .iter()
-            .find(|(p, _)| parameter_matches(p, key))
-            .map(|(_, v)| format!("{v:?}").to_lowercase());
-        let mut custom = serde_json::json!({ "unit": unit });
-        if let Some(p) = provenance {
-            custom["provenance"] = serde_json::Value::String(p);
-        }
-        layer.attribute(
+    let channels = channels(params);
+    let mut write_static = |layer: &Layer<'_>| -> Result<(), PxrError> {
+        layer.over(pxr, root_prim)?;
+        layer.prepend_api_schemas(pxr, root_prim, &[fatigue_pxr::schema::API_NAME])?;
+        layer.attribute_with_default(
             pxr,
             root_prim,
-            name,
-            "float",
+            "fatigue:model",
+            "token",
             &AttrOptions {
-                custom_data: Some(custom),
+                variability: Some(Variability::Uniform),
                 ..Default::default()
             },
+            Value::Token(model),
         )?;
-        let attr = layer.attribute_path(pxr, root_prim, name)?;
-        for (frame, v) in values.iter().enumerate().take(basics.frame_count) {
-            layer.set_time_sample(pxr, &attr, frame as f64, Value::Float(*v))?;
+        for (name, unit, _) in &channels {
+            let key = name.trim_start_matches("fatigue:");
+            let provenance = params
+                .provenance
+                .iter()
+                .find(|(p, _)| parameter_matches(p, key))
+                .map(|(_, v)| format!("{v:?}").to_lowercase());
+            let mut custom = serde_json::json!({ "unit": unit });
+            if let Some(p) = provenance {
+                custom["provenance"] = serde_json::Value::String(p);
+            }
+            layer.attribute(
+                pxr,
+                root_prim,
+                name,
+                "float",
+                &AttrOptions {
+                    custom_data: Some(custom),
+                    ..Default::default()
+                },
+            )?;
         }
-    }
-    layer.save()?;
-    Ok(())
+        Ok(())
+    };
+    let mut write_samples = |layer: &Layer<'_>, frames: Range<usize>| {
+        layer.over(pxr, root_prim)?;
+        let frames = dense_frames(&frames, basics.frame_count);
+        for (name, _, values) in &channels {
+            layer.attribute(pxr, root_prim, name, "float", &AttrOptions::default())?;
+            let attr = layer.attribute_path(pxr, root_prim, name)?;
+            for frame in frames.clone() {
+                layer.set_time_sample(pxr, &attr, frame as f64, Value::Float(values[frame]))?;
+            }
+        }
+        Ok(())
+    };
+    write_heavy_layer(
+        pxr,
+        staged,
+        basics,
+        "state",
+        file,
+        plan,
+        &[root_prim.to_string()],
+        &mut write_static,
+        &mut write_samples,
+    )
 }
 
 /// FrameParams' provenance keys use snake_case field names ("lung_volume_l"); match them

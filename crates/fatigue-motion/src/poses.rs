@@ -1,0 +1,103 @@
+//! Joint poses read one frame at a time, so a writer holds one frame, not the take.
+//!
+//! A baked [`SkelAnimation`] copies its frames out; the procedural motion computes each frame
+//! when it is asked for (an hour at 30 fps is about 95 MB baked). [`FirstFrames`] cuts a take
+//! to the shot's length without copying it.
+
+use glam::{Quat, Vec3};
+
+use crate::animation::SkelAnimation;
+
+/// One frame's local joint transforms, in the order of [`JointPoses::joints`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FramePose {
+    pub translations: Vec<Vec3>,
+    pub rotations: Vec<Quat>,
+    pub scales: Vec<Vec3>,
+}
+
+/// A joint animation in UsdSkel's terms, frame by frame: frame k is at time code
+/// `start_frame() + k`.
+pub trait JointPoses {
+    /// Joint paths in the target skeleton's naming.
+    fn joints(&self) -> &[String];
+    fn fps(&self) -> f64;
+    fn start_frame(&self) -> f64;
+    fn frame_count(&self) -> usize;
+    /// Frame `frame` (< `frame_count()`) into `pose`, replacing its contents (the buffers are
+    /// reused, so reading a take allocates once). Frames may be read in any order.
+    fn read_frame(&mut self, frame: usize, pose: &mut FramePose);
+}
+
+impl JointPoses for SkelAnimation {
+    fn joints(&self) -> &[String] {
+        &self.joints
+    }
+    fn fps(&self) -> f64 {
+        self.fps
+    }
+    fn start_frame(&self) -> f64 {
+        self.start_frame
+    }
+    fn frame_count(&self) -> usize {
+        SkelAnimation::frame_count(self)
+    }
+    fn read_frame(&mut self, frame: usize, pose: &mut FramePose) {
+        pose.translations.clone_from(&self.translations[frame]);
+        pose.rotations.clone_from(&self.rotations[frame]);
+        pose.scales.clone_from(&self.scales[frame]);
+    }
+}
+
+impl SkelAnimation {
+    /// Every frame of `poses`, held in memory.
+    pub fn from_poses(poses: &mut dyn JointPoses) -> SkelAnimation {
+        let frames = poses.frame_count();
+        let mut anim = SkelAnimation {
+            joints: poses.joints().to_vec(),
+            fps: poses.fps(),
+            start_frame: poses.start_frame(),
+            translations: Vec::with_capacity(frames),
+            rotations: Vec::with_capacity(frames),
+            scales: Vec::with_capacity(frames),
+        };
+        let mut pose = FramePose::default();
+        for frame in 0..frames {
+            poses.read_frame(frame, &mut pose);
+            anim.translations.push(pose.translations.clone());
+            anim.rotations.push(pose.rotations.clone());
+            anim.scales.push(pose.scales.clone());
+        }
+        anim
+    }
+}
+
+/// The first `limit` frames of a take (all of it when it is shorter).
+pub struct FirstFrames<'a> {
+    poses: &'a mut dyn JointPoses,
+    limit: usize,
+}
+
+impl<'a> FirstFrames<'a> {
+    pub fn new(poses: &'a mut dyn JointPoses, limit: usize) -> Self {
+        FirstFrames { poses, limit }
+    }
+}
+
+impl JointPoses for FirstFrames<'_> {
+    fn joints(&self) -> &[String] {
+        self.poses.joints()
+    }
+    fn fps(&self) -> f64 {
+        self.poses.fps()
+    }
+    fn start_frame(&self) -> f64 {
+        self.poses.start_frame()
+    }
+    fn frame_count(&self) -> usize {
+        self.poses.frame_count().min(self.limit)
+    }
+    fn read_frame(&mut self, frame: usize, pose: &mut FramePose) {
+        self.poses.read_frame(frame, pose)
+    }
+}
