@@ -10,7 +10,7 @@ use fatigue_physiology::{Model, ParamOptions, Profile};
 use fatigue_pxr::{with_pxr, Pxr};
 use fatigue_rig::regions::{find_regions, MeshRegions, RegionConfig};
 use fatigue_rig::Character;
-use fatigue_signals::{Capture, Features, ProcessOptions, ReadOptions};
+use fatigue_signals::{Capture, Features, PreparedCapture, ProcessOptions, ReadOptions};
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
 use sha2::Digest;
@@ -153,16 +153,19 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
     Ok(fatigue_signals::read_capture(path, read)?)
 }
 
-/// Condition a capture, holding it only as long as that takes.
+/// Condition a capture. A capture file is never held at its recorded rate: a CSV is
+/// conditioned as it is read, other formats are read whole and released once each channel
+/// is at its work rate (fatigue_signals::prepare).
 pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
-    Ok(match input {
-        CaptureInput::File(p) => {
-            fatigue_signals::process(&read_capture(p, read)?, &ProcessOptions::default())?
+    let options = ProcessOptions::default();
+    let prepared = match input {
+        CaptureInput::File(p) if has_extension(p, "c3d") => {
+            PreparedCapture::from_capture(&read_capture(p, read)?, &options)?
         }
-        CaptureInput::InMemory { capture, .. } => {
-            fatigue_signals::process(capture, &ProcessOptions::default())?
-        }
-    })
+        CaptureInput::File(p) => fatigue_signals::readers::read_prepared(p, read, &options)?,
+        CaptureInput::InMemory { capture, .. } => PreparedCapture::from_capture(capture, &options)?,
+    };
+    Ok(fatigue_signals::process_prepared(&prepared, &options)?)
 }
 
 /// Read and condition a capture.
@@ -209,10 +212,10 @@ fn file_sha256(path: &Path) -> Option<String> {
         entries.sort();
         for e in entries {
             hasher.update(e.file_name()?.to_string_lossy().as_bytes());
-            hasher.update(std::fs::read(&e).ok()?);
+            hash_file(&mut hasher, &e)?;
         }
     } else {
-        hasher.update(std::fs::read(path).ok()?);
+        hash_file(&mut hasher, path)?;
     }
     Some(
         hasher
@@ -221,6 +224,19 @@ fn file_sha256(path: &Path) -> Option<String> {
             .map(|b| format!("{b:02x}"))
             .collect(),
     )
+}
+
+/// Hash a file as it is read: an hour's capture is a gigabyte of text.
+fn hash_file(hasher: &mut sha2::Sha256, path: &Path) -> Option<()> {
+    use std::io::Read;
+    let mut file = std::fs::File::open(path).ok()?;
+    let mut buffer = vec![0u8; 1 << 20];
+    loop {
+        match file.read(&mut buffer).ok()? {
+            0 => return Some(()),
+            n => hasher.update(&buffer[..n]),
+        }
+    }
 }
 
 /// Only the file name goes into metadata: no absolute machine paths in what we write.
@@ -302,8 +318,8 @@ const FLUSH_TEXTURE_SIZE: usize = 512;
 /// Run the whole job into `request.out`.
 pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     let started = Instant::now();
-    // Only the features go on: the full-rate capture is released here (an hour at
-    // 2048 Hz is hundreds of MB), and an in-memory one is conditioned without a copy.
+    // Only the features go on: a capture file is never held at its recorded rate (an hour
+    // at 2048 Hz is hundreds of MB).
     let features = features_of(&request.capture, &request.read_options)?;
     with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
 }
