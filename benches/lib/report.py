@@ -122,7 +122,7 @@ def scale(paths):
         print(f"  {'(building inputs)':15}" + "".join(f"{t['peak_rss_building_inputs_mib']:11.0f}" for t in takes)
               + "   (the bench's synthetic capture and its truth curves; the peak is reset after this)")
     print(f"  {'before author':15}" + "".join(f"{t['peak_rss_before_author_mib']:11.0f}" for t in takes)
-          + "   (live inputs held by the request: character on disk, capture in memory)")
+          + "   (live inputs held by the request: the process with usd-core loaded; the character and the capture are on disk)")
     for name in names:
         cells = []
         for t in takes:

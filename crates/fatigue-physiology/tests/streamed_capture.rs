@@ -46,7 +46,7 @@ fn streaming_a_csv_capture_gives_the_features_of_reading_it_whole() {
     let read = ReadOptions::default();
     let process_options = ProcessOptions::default();
     let whole = read_capture(&path, &read).and_then(|c| process(&c, &process_options));
-    let prepared = fatigue_signals::readers::read_prepared(&path, &read, &process_options);
+    let prepared = fatigue_signals::readers::csv::read_prepared(&path, &read, &process_options);
     let _ = std::fs::remove_file(&path);
     let (whole, prepared) = (whole.unwrap(), prepared.unwrap());
 

@@ -44,6 +44,17 @@ impl Channel {
     pub fn time_of(&self, index: usize) -> f64 {
         self.start_s + index as f64 / self.rate_hz
     }
+    /// The channel's description: everything but its samples.
+    pub fn clone_without_samples(&self) -> Channel {
+        Channel {
+            name: self.name.clone(),
+            role: self.role,
+            unit: self.unit.clone(),
+            rate_hz: self.rate_hz,
+            start_s: self.start_s,
+            samples: Vec::new(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -290,7 +290,13 @@ impl Decimator {
 
     /// One sample; see [`Decimator::push`].
     pub fn push_one(&mut self, sample: f64) {
-        self.push(std::slice::from_ref(&sample));
+        if self.factor > 1 && self.received + 1 < self.ready_at {
+            // The common case, kept cheap: a reader pushes every sample of an hour this way.
+            self.buffer.push(sample);
+            self.received += 1;
+        } else {
+            self.push(std::slice::from_ref(&sample));
+        }
     }
 
     /// The decimated signal, `ceil(len / factor)` samples.

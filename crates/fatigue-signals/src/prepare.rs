@@ -13,7 +13,7 @@ use crate::error::SignalError;
 use crate::events::RisingEdge;
 use crate::filters::Decimator;
 use crate::options::{ProcessOptions, ReadOptions};
-use crate::quality::{Extent, StreamingRepair, Unusable};
+use crate::quality::{self, Extent, StreamingRepair, Unusable};
 use crate::{bvp, ekg, gsr, resp, temp};
 use std::path::PathBuf;
 
@@ -179,10 +179,7 @@ impl ChannelPreparation {
             check_ekg_rate(channel, options, source)?;
         }
         let factor = decimation_factor(role, channel.rate_hz);
-        let described = Channel {
-            samples: Vec::new(),
-            ..channel.clone()
-        };
+        let described = channel.clone_without_samples();
         let repair = extent
             .check(channel.rate_hz, min_seconds(role))
             .map(|()| StreamingRepair::new(described.clone(), extent));
@@ -239,15 +236,33 @@ impl PreparedCapture {
                 Some((*role, &capture.channels[i]))
             })
             .collect();
+        // The whole-channel repair and a decimator fed in pieces: what a streaming reader
+        // gets sample by sample (the tests of quality and filters check both are equal).
         let prepare = |(role, channel): &(Role, &Channel)| {
-            let mut extent = Extent::default();
-            channel.samples.iter().for_each(|&v| extent.add(v));
-            let mut preparation =
-                ChannelPreparation::new(*role, channel, extent, options, &capture.source)?;
-            for &v in &channel.samples {
-                preparation.push(v);
+            if *role == Role::Ekg {
+                check_ekg_rate(channel, options, &capture.source)?;
             }
-            Ok::<_, SignalError>(preparation.finish())
+            let factor = decimation_factor(*role, channel.rate_hz);
+            let mut prepared = Channel {
+                rate_hz: channel.rate_hz / factor as f64,
+                ..channel.clone_without_samples()
+            };
+            let repair = match quality::repair(channel, min_seconds(*role)) {
+                Ok(repaired) => {
+                    let mut decimator = Decimator::new(factor, channel.rate_hz);
+                    for piece in repaired.samples.chunks(1 << 16) {
+                        decimator.push(piece);
+                    }
+                    prepared.samples = decimator.finish();
+                    Ok(repaired.warnings)
+                }
+                Err(why) => Err(why),
+            };
+            Ok::<_, SignalError>(PreparedChannel {
+                role: *role,
+                channel: prepared,
+                repair,
+            })
         };
         let total: usize = conditioned.iter().map(|(_, c)| c.samples.len()).sum();
         let channels: Vec<PreparedChannel> = if total <= PARALLEL_SAMPLE_LIMIT {

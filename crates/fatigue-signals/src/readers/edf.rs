@@ -605,7 +605,7 @@ pub(crate) mod tests {
         let read = ReadOptions::default();
         let process = ProcessOptions::default();
         let whole = crate::read_capture(&path, &read).and_then(|c| crate::process(&c, &process));
-        let streamed = crate::readers::read_prepared(&path, &read, &process)
+        let streamed = read_prepared(&path, &read, &process)
             .and_then(|p| crate::process_prepared(&p, &process));
         let _ = std::fs::remove_file(&path);
         let (whole, streamed) = (whole.unwrap(), streamed.unwrap());

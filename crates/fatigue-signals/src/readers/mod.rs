@@ -23,9 +23,16 @@ pub fn read_capture(path: &Path, options: &ReadOptions) -> Result<Capture, Signa
     Ok(capture)
 }
 
+/// Files up to these sizes are read whole, then prepared: one pass instead of the two a
+/// stream takes, for at most about 30 MB of samples (64 MiB of CSV text is about 5 minutes
+/// of six channels at 2048 Hz; EDF stores a sample in 2 bytes, BDF in 3).
+const STREAM_CSV_ABOVE_BYTES: u64 = 64 << 20;
+const STREAM_EDF_ABOVE_BYTES: u64 = 8 << 20;
+
 /// Read a capture for conditioning ([`crate::prepare`]). Project/generic CSV and EDF/BDF
-/// files, the formats long recordings come in, are streamed and never held at their
-/// recorded rate; other formats are read whole, prepared, and released.
+/// files, the formats long recordings come in, are streamed when they are large and never
+/// held at their recorded rate; other formats and small files are read whole, prepared,
+/// and released. Both ways give the same prepared capture.
 pub fn read_prepared(
     path: &Path,
     read: &ReadOptions,
@@ -36,14 +43,20 @@ pub fn read_prepared(
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    if path.is_file() {
-        match ext.as_str() {
-            "csv" | "tsv" | "txt" if biograph::sniff(path).is_none() => {
-                return csv::read_prepared(path, read, process)
-            }
-            "edf" | "bdf" | "rec" => return edf::read_prepared(path, read, process),
-            _ => {}
+    let size = std::fs::metadata(path)
+        .ok()
+        .filter(|m| m.is_file())
+        .map(|m| m.len());
+    match (ext.as_str(), size) {
+        ("csv" | "tsv" | "txt", Some(size))
+            if size > STREAM_CSV_ABOVE_BYTES && biograph::sniff(path).is_none() =>
+        {
+            return csv::read_prepared(path, read, process)
         }
+        ("edf" | "bdf" | "rec", Some(size)) if size > STREAM_EDF_ABOVE_BYTES => {
+            return edf::read_prepared(path, read, process)
+        }
+        _ => {}
     }
     PreparedCapture::from_capture(&read_capture(path, read)?, process)
 }
