@@ -3,8 +3,9 @@
 # 30 fps on the 10,000-vertex procedural character, one process per take (so each peak
 # RSS is that take's own). Prints time per frame (author run, and author run plus the
 # write-back of its files to disk) and peak RSS per take, and whether the time grows
-# linearly (per-frame times within 1.25x) and memory stays flat (peaks within 1.25x; issue 9
-# wants a 60-minute take under 1 GB).
+# linearly (per-frame times to disk within 1.25x: a short take returns with its files still
+# in the page cache, a long one waits on the disk during the run) and memory stays flat
+# (peaks within 1.25x; issue 9 wants a 60-minute take under 1 GB).
 #
 #   benches/scale.sh [--minutes "1 10"] [--fps 30] [--vertices 10000] [--chunk-frames N] [--keep]
 #
@@ -21,7 +22,7 @@ while [ $# -gt 0 ]; do
         --vertices) vertices="$2"; shift 2 ;;
         --chunk-frames) chunk=(--chunk-frames "$2"); shift 2 ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
         *) echo "scale.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
     esac
 done

@@ -137,8 +137,15 @@ def scale(paths):
     cpu_ratio = (longest["cpu_s"] / longest["frames"]) / (shortest["cpu_s"] / shortest["frames"])
     rss_ratio = longest["peak_rss_mib"] / shortest["peak_rss_mib"]
     frames_ratio = longest["frames"] / shortest["frames"]
-    print(f"{frames_ratio:.0f}x the frames: per-frame time x{time_ratio:.2f} (cpu x{cpu_ratio:.2f}) "
-          f"-> {'linear' if time_ratio <= LINEAR_TOLERANCE else 'NOT linear'} (tolerance x{LINEAR_TOLERANCE})")
+    if flushed:
+        # A short take returns with its files in the page cache, a long one has waited on
+        # the disk for most of its files: only time to disk measures every take to the
+        # same point, so it carries the verdict.
+        print(f"{frames_ratio:.0f}x the frames: per-frame author time x{time_ratio:.2f} (cpu x{cpu_ratio:.2f}); "
+              "not comparable alone: see time to disk")
+    else:
+        print(f"{frames_ratio:.0f}x the frames: per-frame time x{time_ratio:.2f} (cpu x{cpu_ratio:.2f}) "
+              f"-> {'linear' if time_ratio <= LINEAR_TOLERANCE else 'NOT linear'} (tolerance x{LINEAR_TOLERANCE})")
     if split:
         user = lambda t: (t["cpu_s"] - t["sys_s"]) / t["frames"]
         print(f"{frames_ratio:.0f}x the frames: per-frame user CPU (our code and usd-core, no kernel) x{user(longest) / user(shortest):.2f}")
