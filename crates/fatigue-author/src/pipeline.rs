@@ -153,9 +153,9 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
     Ok(fatigue_signals::read_capture(path, read)?)
 }
 
-/// Condition a capture. A capture file is never held at its recorded rate: a CSV is
-/// conditioned as it is read, other formats are read whole and released once each channel
-/// is at its work rate (fatigue_signals::prepare).
+/// Condition a capture. A large CSV or EDF/BDF file is conditioned as it is read and never
+/// held at its recorded rate; smaller files and other formats are read whole and released
+/// once each channel is at its work rate (fatigue_signals::prepare).
 pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
     let options = ProcessOptions::default();
     let prepared = match input {
@@ -232,9 +232,11 @@ fn hash_file(hasher: &mut sha2::Sha256, path: &Path) -> Option<()> {
     let mut file = std::fs::File::open(path).ok()?;
     let mut buffer = vec![0u8; 1 << 20];
     loop {
-        match file.read(&mut buffer).ok()? {
-            0 => return Some(()),
-            n => hasher.update(&buffer[..n]),
+        match file.read(&mut buffer) {
+            Ok(0) => return Some(()),
+            Ok(n) => hasher.update(&buffer[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(_) => return None,
         }
     }
 }
@@ -318,8 +320,8 @@ const FLUSH_TEXTURE_SIZE: usize = 512;
 /// Run the whole job into `request.out`.
 pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     let started = Instant::now();
-    // Only the features go on: a capture file is never held at its recorded rate (an hour
-    // at 2048 Hz is hundreds of MB).
+    // Only the features go on: a long capture file is never held at its recorded rate (an
+    // hour at 2048 Hz is hundreds of MB).
     let features = features_of(&request.capture, &request.read_options)?;
     with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
 }

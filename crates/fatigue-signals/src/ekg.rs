@@ -1,6 +1,6 @@
 //! Electrocardiogram: clean, peaks, rate, process (named as NeuroKit2 names them).
 //!
-//! - `clean`: decimation to at most 500 Hz, zero-phase Butterworth band-pass (default 0.5-40 Hz,
+//! - `clean`: integer decimation toward 500 Hz (2048 Hz becomes 512), zero-phase Butterworth band-pass (default 0.5-40 Hz,
 //!   4th order each side, applied forward and backward) and mains removal by sinusoid
 //!   subtraction (no notch ringing).
 //! - `peaks`: a Pan-Tompkins style detector (Pan and Tompkins 1985, IEEE TBME 32(3)) on a
@@ -19,7 +19,8 @@ use crate::options::{Mains, ProcessOptions};
 /// memory and time of everything after in proportion.
 pub const WORK_RATE_HZ: f64 = 500.0;
 
-/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none).
+/// The integer factor `clean` decimates a recording at `rate_hz` by (1: none): the largest
+/// that keeps the rate at or above [`WORK_RATE_HZ`].
 pub fn decimation_factor(rate_hz: f64) -> usize {
     (rate_hz / WORK_RATE_HZ).floor().max(1.0) as usize
 }

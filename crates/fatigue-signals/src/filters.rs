@@ -228,7 +228,7 @@ pub struct Decimator {
     sos: Vec<Section>,
     /// Output samples in each block's core.
     block: usize,
-    /// Input samples from `buffer_start` on, not yet needed by no block.
+    /// Input samples from `buffer_start` on: what the blocks not yet filtered still need.
     buffer: Vec<f64>,
     buffer_start: usize,
     received: usize,
@@ -254,7 +254,9 @@ impl Decimator {
         };
         // The first block waits until the signal is known to be longer than one filtering
         // pass covers: a short signal is filtered whole, in `finish`.
-        let ready_at = (block + 2 * DECIMATE_MARGIN) * factor + 1;
+        // Saturating: an absurd declared rate (1e300 Hz) gives an absurd factor, and then
+        // the whole signal is one block.
+        let ready_at = ((block + 2 * DECIMATE_MARGIN).saturating_mul(factor)).saturating_add(1);
         Decimator {
             factor,
             sos,
@@ -338,7 +340,7 @@ impl Decimator {
             .min(self.buffer.len());
         self.buffer.drain(..drop);
         self.buffer_start += drop;
-        self.ready_at = (self.next_core + self.block + DECIMATE_MARGIN) * factor;
+        self.ready_at = (self.next_core + self.block + DECIMATE_MARGIN).saturating_mul(factor);
     }
 }
 

@@ -72,7 +72,8 @@ pub struct ProcessOptions {
     /// Butterworth order of each side of the EKG band-pass (applied forward and back, so the
     /// effective attenuation is twice this order).
     pub ekg_order: usize,
-    /// Which EKG channel to use (by name); default the first with role EKG.
+    /// Which EKG channel to use (by name); default the first with role EKG. A channel
+    /// chosen here is conditioned as EKG only, whatever role it was read with.
     pub ekg_channel: Option<String>,
     /// TTL threshold in volts for the mocap start.
     pub ttl_threshold_v: f64,

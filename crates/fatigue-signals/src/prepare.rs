@@ -1,6 +1,7 @@
 //! The first step of conditioning, separated so a reader can take it while it reads: each
-//! channel conditioning uses is repaired (quality) and decimated to the rate its module
-//! works at (EKG <= 500 Hz, BVP <= 128, GSR 16, respiration 25, temperature 4 Hz), and the
+//! channel conditioning uses is repaired (quality) and decimated by the largest integer
+//! factor that keeps it at or above the rate its module works at (EKG 500 Hz, BVP 128, GSR
+//! 16, respiration 25, temperature 4 Hz: 2048 Hz becomes 512, 128, 16, 25.3 and 4), and the
 //! TTL line is reduced to its rising edge. An hour at 2048 Hz is then about 20 MB instead of
 //! the 350 MB the recording takes at its own rate.
 //!
@@ -27,7 +28,7 @@ pub struct PreparedCapture {
     pub end_s: f64,
     /// One channel per conditioned role, in [`CONDITIONED`] order, when the capture has it.
     pub channels: Vec<PreparedChannel>,
-    /// Accelerometer axes (motion references for the pulse), as read.
+    /// Accelerometer axes (motion references for the pulse), at the pulse's work rate.
     pub motion: Vec<Channel>,
     /// The capture has a channel of a conditioned role (false: only TTL and others).
     pub has_conditionable: bool,
@@ -76,7 +77,7 @@ pub enum Use {
     Conditioned(Role),
     /// The TTL line the mocap start comes from.
     Sync,
-    /// Kept whole (an accelerometer axis the pulse tracker uses).
+    /// An accelerometer axis the pulse tracker uses.
     Motion,
     /// Not needed for features.
     Dropped,
@@ -293,7 +294,7 @@ impl PreparedCapture {
                 .iter()
                 .zip(&capture.channels)
                 .filter(|(u, _)| **u == Use::Motion)
-                .map(|(_, c)| c.clone())
+                .map(|(_, c)| motion_reference(c))
                 .collect(),
             has_conditionable: capture
                 .channels
@@ -308,6 +309,17 @@ impl PreparedCapture {
 
     pub fn event(&self, kind: EventKind) -> Option<&Event> {
         self.events.iter().find(|e| e.kind == kind)
+    }
+}
+
+/// An accelerometer axis as the pulse tracker uses it: at the pulse's work rate (the motion
+/// it cancels is a few hertz), gaps left in (the tracker leaves such an axis out).
+fn motion_reference(axis: &Channel) -> Channel {
+    let factor = bvp::decimation_factor(axis.rate_hz);
+    Channel {
+        rate_hz: axis.rate_hz / factor as f64,
+        samples: crate::filters::decimate(&axis.samples, factor, axis.rate_hz),
+        ..axis.clone_without_samples()
     }
 }
 
@@ -335,7 +347,8 @@ pub struct CapturePreparation {
 enum Sink {
     Prepare(Box<ChannelPreparation>),
     Sync(RisingEdge),
-    Keep(Vec<f64>),
+    /// An accelerometer axis, at the pulse's work rate.
+    Motion(Box<Decimator>),
     Drop,
 }
 
@@ -357,7 +370,10 @@ impl CapturePreparation {
                     *role, channel, *extent, process, source,
                 )?)),
                 Use::Sync => Sink::Sync(RisingEdge::new(read.ttl_threshold_v)),
-                Use::Motion => Sink::Keep(Vec::with_capacity(extent.samples)),
+                Use::Motion => Sink::Motion(Box::new(Decimator::new(
+                    bvp::decimation_factor(channel.rate_hz),
+                    channel.rate_hz,
+                ))),
                 Use::Dropped => Sink::Drop,
             });
         }
@@ -375,7 +391,7 @@ impl CapturePreparation {
             Sink::Sync(edge) => {
                 edge.push(v);
             }
-            Sink::Keep(samples) => samples.push(v),
+            Sink::Motion(decimator) => decimator.push_one(v),
             Sink::Drop => {}
         }
     }
@@ -400,7 +416,14 @@ impl CapturePreparation {
             match sink {
                 Sink::Prepare(p) => prepared.push(p.finish()),
                 Sink::Sync(edge) => ttl_edge = edge.time_s(channel.start_s, channel.rate_hz),
-                Sink::Keep(samples) => motion.push(Channel { samples, ..channel }),
+                Sink::Motion(decimator) => {
+                    let factor = bvp::decimation_factor(channel.rate_hz);
+                    motion.push(Channel {
+                        rate_hz: channel.rate_hz / factor as f64,
+                        samples: decimator.finish(),
+                        ..channel
+                    })
+                }
                 Sink::Drop => {}
             }
         }

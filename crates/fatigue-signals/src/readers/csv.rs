@@ -161,12 +161,22 @@ pub fn read_prepared(
         .collect();
     let mut preparation = CapturePreparation::new(described, &extents, path, read, process)?;
     let (layout, mut rows) = Layout::read(open(path)?, path, read)?;
-    rows.for_each(&layout, |values| {
+    let again = rows.for_each(&layout, |values| {
         for (channel, &v) in values.iter().enumerate() {
             preparation.push(channel, v);
         }
     })?;
-    let end_s = start_s + axis.rows as f64 / rate_hz;
+    if again.rows != axis.rows {
+        return Err(SignalError::Invalid {
+            path: path.to_path_buf(),
+            message: format!(
+                "changed while it was read ({} data rows, then {})",
+                axis.rows, again.rows
+            ),
+        });
+    }
+    // As `Capture::end_s` gives it for the same channels.
+    let end_s = 0.0f64.max(start_s + axis.rows as f64 / rate_hz);
     Ok(preparation.finish("csv", layout.meta.events(), end_s, read))
 }
 

@@ -51,6 +51,7 @@ impl SampleMap {
 /// The fixed header and the signal headers: everything but the data records.
 struct Header {
     bdf: bool,
+    header_bytes: usize,
     signals: Vec<SignalHeader>,
     /// Bytes per sample: 2 (EDF) or 3 (BDF).
     width: usize,
@@ -87,7 +88,8 @@ pub fn read_prepared(
         extents[channel].add(v)
     })?;
     let mut preparation = CapturePreparation::new(described, &extents, path, read, process)?;
-    let (header, mut input) = open(path)?;
+    // The records the first pass counted (a file still being recorded may have grown).
+    let mut input = reopen_at_records(path, &header)?;
     header.for_each_sample(&mut input, path, read, &mut Vec::new(), |channel, v| {
         preparation.push(channel, v)
     })?;
@@ -105,6 +107,19 @@ fn open(path: &Path) -> Result<(Header, BufReader<File>), SignalError> {
     let mut input = BufReader::with_capacity(1 << 16, file);
     let header = Header::read(&mut input, len, path)?;
     Ok((header, input))
+}
+
+/// The file again, positioned at its first data record.
+fn reopen_at_records(path: &Path, header: &Header) -> Result<BufReader<File>, SignalError> {
+    use std::io::{Seek, SeekFrom};
+    let io = |source| SignalError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut file = File::open(path).map_err(io)?;
+    file.seek(SeekFrom::Start(header.header_bytes as u64))
+        .map_err(io)?;
+    Ok(BufReader::with_capacity(1 << 16, file))
 }
 
 /// Every record read into one capture.
@@ -256,6 +271,7 @@ impl Header {
         }
         Ok(Header {
             bdf,
+            header_bytes,
             signals,
             width,
             record_len,
@@ -527,18 +543,40 @@ pub(crate) mod tests {
     /// Label, unit, samples per 1 s record, physical range, samples.
     type TestSignal<'a> = (&'a str, &'a str, usize, (f64, f64), Vec<f64>);
 
-    /// An EDF file of 16-bit signals, every signal `records` seconds long.
-    fn edf_of(signals: &[TestSignal<'_>], records: usize) -> Vec<u8> {
+    /// An EDF (16-bit) or BDF (24-bit) file of 1 s records, optionally with an annotation
+    /// signal carrying one event (seconds, text); a BDF gives its record count as "-1"
+    /// (still recording).
+    fn file_of(
+        signals: &[TestSignal<'_>],
+        records: usize,
+        bdf: bool,
+        event: Option<(f64, &str)>,
+    ) -> Vec<u8> {
         let pad = |s: &str, n: usize| format!("{s:<n$}");
-        let ns = signals.len();
+        let (width, digital_max) = if bdf { (3, 8_388_607.0) } else { (2, 32_767.0) };
+        let mut all: Vec<TestSignal<'_>> = signals.to_vec();
+        if event.is_some() {
+            let label = if bdf {
+                "BDF Annotations"
+            } else {
+                "EDF Annotations"
+            };
+            all.push((label, "", 60 / width, (-1.0, 1.0), Vec::new()));
+        }
+        let ns = all.len();
         let mut h = String::new();
         h += &pad("0", 8);
         h += &pad("X X X X", 80);
         h += &pad("Startdate 01-JAN-2026 X X X", 80);
         h += "01.01.2600.00.00";
         h += &pad(&(256 * (ns + 1)).to_string(), 8);
-        h += &pad("EDF+C", 44);
-        h += &pad(&records.to_string(), 8);
+        h += &pad(if bdf { "BDF+C" } else { "EDF+C" }, 44);
+        let count = if bdf {
+            "-1".to_string()
+        } else {
+            records.to_string()
+        };
+        h += &pad(&count, 8);
         h += &pad("1", 8);
         h += &pad(&ns.to_string(), 4);
         let field = |h: &mut String, width: usize, f: &dyn Fn(usize) -> String| {
@@ -546,26 +584,74 @@ pub(crate) mod tests {
                 *h += &pad(&f(i), width);
             }
         };
-        field(&mut h, 16, &|i| signals[i].0.to_string());
+        field(&mut h, 16, &|i| all[i].0.to_string());
         field(&mut h, 80, &|_| String::new());
-        field(&mut h, 8, &|i| signals[i].1.to_string());
-        field(&mut h, 8, &|i| signals[i].3 .0.to_string());
-        field(&mut h, 8, &|i| signals[i].3 .1.to_string());
-        field(&mut h, 8, &|_| "-32768".into());
-        field(&mut h, 8, &|_| "32767".into());
+        field(&mut h, 8, &|i| all[i].1.to_string());
+        field(&mut h, 8, &|i| all[i].3 .0.to_string());
+        field(&mut h, 8, &|i| all[i].3 .1.to_string());
+        field(&mut h, 8, &|_| format!("{}", -digital_max - 1.0));
+        field(&mut h, 8, &|_| format!("{digital_max}"));
         field(&mut h, 80, &|_| String::new());
-        field(&mut h, 8, &|i| signals[i].2.to_string());
+        field(&mut h, 8, &|i| all[i].2.to_string());
         field(&mut h, 32, &|_| String::new());
         let mut bytes = h.into_bytes();
+        if bdf {
+            bytes[0] = 0xFF;
+            bytes[1..8].copy_from_slice(b"BIOSEMI");
+        }
         for record in 0..records {
-            for (_, _, spr, (lo, hi), samples) in signals {
+            for (label, _, spr, (lo, hi), samples) in &all {
+                if label.ends_with("Annotations") {
+                    let mut tal = format!("+{record}\x14\x14\x00").into_bytes();
+                    if let Some((at, text)) = event.filter(|(at, _)| at.floor() as usize == record)
+                    {
+                        tal.extend(format!("+{at}\x14{text}\x14\x00").into_bytes());
+                    }
+                    tal.resize(spr * width, 0);
+                    bytes.extend(tal);
+                    continue;
+                }
                 for v in &samples[record * spr..(record + 1) * spr] {
-                    let digital = -32768.0 + (v - lo) / (hi - lo) * 65535.0;
-                    bytes.extend((digital.round().clamp(-32768.0, 32767.0) as i16).to_le_bytes());
+                    let span = 2.0 * digital_max + 1.0;
+                    let digital = (-digital_max - 1.0 + (v - lo) / (hi - lo) * span)
+                        .round()
+                        .clamp(-digital_max - 1.0, digital_max)
+                        as i32;
+                    bytes.extend(&digital.to_le_bytes()[..width]);
                 }
             }
         }
         bytes
+    }
+
+    /// Read `bytes` as a file both ways; both must give the same features.
+    fn features_both_ways(bytes: &[u8], ext: &str, read: &ReadOptions) -> crate::Features {
+        let path = std::env::temp_dir().join(format!(
+            "fatigue-signals-stream-{}.{ext}",
+            std::process::id()
+        ));
+        std::fs::write(&path, bytes).unwrap();
+        let process = ProcessOptions::default();
+        let whole = crate::read_capture(&path, read).and_then(|c| crate::process(&c, &process));
+        let streamed = read_prepared(&path, read, &process)
+            .and_then(|p| crate::process_prepared(&p, &process));
+        let _ = std::fs::remove_file(&path);
+        let (whole, streamed) = (whole.unwrap(), streamed.unwrap());
+        assert_eq!(
+            serde_json::to_string(&streamed).unwrap(),
+            serde_json::to_string(&whole).unwrap()
+        );
+        streamed
+    }
+
+    /// The physical range of `x` in whole numbers, so the header's 8-character fields hold it.
+    fn whole_range(x: &[f64]) -> (f64, f64) {
+        let (lo, hi) = x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        (lo.floor(), hi.ceil())
     }
 
     #[test]
@@ -582,42 +668,56 @@ pub(crate) mod tests {
         for v in &mut gsr[640..700] {
             *v = 3.0;
         }
-        // Whole numbers, so the header's 8-character fields hold them.
-        let lo_hi = |x: &[f64]| {
-            let (a, b) = x
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            (a.floor(), b.ceil())
-        };
-        let bytes = edf_of(
+        let (ekg_range, resp_range) = (whole_range(&ekg), whole_range(&resp));
+        let bytes = file_of(
             &[
-                ("ECG II", "uV", 512, lo_hi(&ekg), ekg.clone()),
-                ("Resp chest", "au", 32, lo_hi(&resp), resp),
+                ("ECG II", "uV", 512, ekg_range, ekg),
+                ("Resp chest", "au", 32, resp_range, resp),
                 ("EDA", "uS", 64, (1.0, 3.0), gsr),
             ],
             seconds,
+            false,
+            None,
         );
-        let path =
-            std::env::temp_dir().join(format!("fatigue-signals-stream-{}.edf", std::process::id()));
-        std::fs::write(&path, &bytes).unwrap();
-        let read = ReadOptions::default();
-        let process = ProcessOptions::default();
-        let whole = crate::read_capture(&path, &read).and_then(|c| crate::process(&c, &process));
-        let streamed = read_prepared(&path, &read, &process)
-            .and_then(|p| crate::process_prepared(&p, &process));
-        let _ = std::fs::remove_file(&path);
-        let (whole, streamed) = (whole.unwrap(), streamed.unwrap());
-        assert!(whole.ekg.is_some() && whole.resp.is_some() && whole.gsr.is_some());
+        let f = features_both_ways(&bytes, "edf", &ReadOptions::default());
+        assert!(f.ekg.is_some() && f.resp.is_some() && f.gsr.is_some());
         assert!(
-            streamed.warnings.iter().any(|w| w.contains("clipped")),
+            f.warnings.iter().any(|w| w.contains("clipped")),
             "{:?}",
-            streamed.warnings
+            f.warnings
         );
+    }
+
+    #[test]
+    fn streaming_a_bdf_with_events_and_a_sync_line_gives_the_features_of_reading_it_whole() {
+        let seconds = 30;
+        // 2048 Hz, so the EKG is decimated (by 4) while it streams.
+        let (ekg, _) = crate::ekg::tests::synthetic_ekg(2048.0, seconds as f64, true);
+        let ttl: Vec<f64> = (0..64 * seconds)
+            .map(|i| if i >= 64 * 7 + 20 { 5.0 } else { 0.0 })
+            .collect();
+        let ekg_range = whole_range(&ekg);
+        let bytes = file_of(
+            &[
+                ("ECG I", "uV", 2048, ekg_range, ekg),
+                ("Trigger", "V", 64, (0.0, 5.0), ttl),
+            ],
+            seconds,
+            true,
+            Some((4.5, "exercise start")),
+        );
+        let read = ReadOptions {
+            roles: vec![("Trigger".into(), Role::Ttl)],
+            ..Default::default()
+        };
+        let f = features_both_ways(&bytes, "bdf", &read);
         assert_eq!(
-            serde_json::to_string(&streamed).unwrap(),
-            serde_json::to_string(&whole).unwrap()
+            f.exercise_s.map(|e| e.0),
+            Some(4.5),
+            "the annotation's event"
         );
+        let edge = f.mocap_start_s.expect("the sync line's rising edge");
+        assert!((edge - (7.0 + 20.0 / 64.0)).abs() < 1.0 / 64.0, "{edge}");
+        assert!(f.ekg.is_some_and(|e| e.r_peaks_s.len() > 20));
     }
 }

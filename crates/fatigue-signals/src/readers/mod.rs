@@ -32,7 +32,7 @@ const STREAM_EDF_ABOVE_BYTES: u64 = 8 << 20;
 /// Read a capture for conditioning ([`crate::prepare`]). Project/generic CSV and EDF/BDF
 /// files, the formats long recordings come in, are streamed when they are large and never
 /// held at their recorded rate; other formats and small files are read whole, prepared,
-/// and released. Both ways give the same prepared capture.
+/// and released. Both ways give the same prepared capture (the streamed readers' tests).
 pub fn read_prepared(
     path: &Path,
     read: &ReadOptions,
