@@ -27,6 +27,27 @@ def test_features_and_frame_params_come_out_as_python_and_numpy(synth_capture):
         fatigue_usd.frame_params(str(synth_capture), model="cosine")
 
 
+def test_the_ekg_channel_chosen_by_name_is_the_one_conditioned(synth_capture, tmp_path):
+    # The synthetic capture's EKG column, and the same samples again under another name
+    # with every value scaled: the beats stay, their QRS amplitudes scale.
+    lines = synth_capture.read_text().splitlines()
+    header_at = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    columns = lines[header_at].split(",")
+    ekg = next(i for i, name in enumerate(columns) if name.lower().startswith(("ekg", "ecg")))
+    doubled = tmp_path / "two_leads.csv"
+    rows = lines[:header_at] + [lines[header_at] + ",x_lead2"]
+    rows += [row + "," + repr(2.0 * float(row.split(",")[ekg])) for row in lines[header_at + 1:]]
+    doubled.write_text("\n".join(rows) + "\n")
+    first = fatigue_usd.features(str(doubled))
+    second = fatigue_usd.features(str(doubled), ekg_channel="x_lead2")
+    assert (first["ekg"]["channel"], second["ekg"]["channel"]) == (columns[ekg], "x_lead2")
+    assert second["ekg"]["r_peaks_s"] == first["ekg"]["r_peaks_s"]
+    ratio = np.median(np.array(second["ekg"]["qrs_amplitude_uv"]) / np.array(first["ekg"]["qrs_amplitude_uv"]))
+    assert ratio == pytest.approx(2.0, rel=1e-6)
+    with pytest.raises(ValueError, match="no channel named 'lead3'"):
+        fatigue_usd.features(str(doubled), ekg_channel="lead3")
+
+
 def test_a_bad_capture_raises_with_the_file_name(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,ekg_uv\n0,1\n0,2\n")

@@ -157,7 +157,7 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
 /// held at its recorded rate; smaller files and other formats are read whole and released
 /// once each channel is at its work rate (fatigue_signals::prepare).
 pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
-    let options = ProcessOptions::default();
+    let options = process_options(read);
     let prepared = match input {
         CaptureInput::File(p) if has_extension(p, "c3d") => {
             PreparedCapture::from_capture(&read_capture(p, read)?, &options)?
@@ -166,6 +166,14 @@ pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features,
         CaptureInput::InMemory { capture, .. } => PreparedCapture::from_capture(capture, &options)?,
     };
     Ok(fatigue_signals::process_prepared(&prepared, &options)?)
+}
+
+/// Conditioning as the read options ask for it (the EKG channel chosen by name).
+fn process_options(read: &ReadOptions) -> ProcessOptions {
+    ProcessOptions {
+        ekg_channel: read.ekg_channel.clone(),
+        ..ProcessOptions::default()
+    }
 }
 
 /// Read and condition a capture.
@@ -177,7 +185,7 @@ pub fn load_features(
         CaptureInput::File(p) => read_capture(p, read)?,
         CaptureInput::InMemory { capture, .. } => (**capture).clone(),
     };
-    let features = fatigue_signals::process(&capture, &ProcessOptions::default())?;
+    let features = fatigue_signals::process(&capture, &process_options(read))?;
     Ok((capture, features))
 }
 

@@ -42,8 +42,8 @@ fn features_json(
         ekg_channel: ekg_channel.clone(),
         ..Default::default()
     };
-    let (_, features) = py
-        .detach(|| pipeline::load_features(&CaptureInput::File(capture), &read))
+    let features = py
+        .detach(|| pipeline::features_of(&CaptureInput::File(capture), &read))
         .map_err(input_error)?;
     serde_json::to_string(&features).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -80,8 +80,8 @@ fn frame_params<'py>(
     };
     let params = py
         .detach(|| -> Result<_, String> {
-            let (_, features) =
-                pipeline::load_features(&CaptureInput::File(capture), &Default::default())
+            let features =
+                pipeline::features_of(&CaptureInput::File(capture), &Default::default())
                     .map_err(|e| e.to_string())?;
             let count = frame_count.unwrap_or_else(|| {
                 ((features.duration_s - start_s).max(0.0) * fps).floor() as usize
