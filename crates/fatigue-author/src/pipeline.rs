@@ -153,16 +153,31 @@ pub fn read_capture(path: &Path, read: &ReadOptions) -> Result<Capture, AuthorEr
     Ok(fatigue_signals::read_capture(path, read)?)
 }
 
-/// Condition a capture. A large CSV or EDF/BDF file is conditioned as it is read and never
-/// held at its recorded rate; smaller files and other formats are read whole and released
-/// once each channel is at its work rate (fatigue_signals::prepare).
+/// Read a capture file or folder of any supported kind for conditioning. A large CSV or
+/// EDF/BDF file is prepared as it is read and never held at its recorded rate; smaller
+/// files and other formats (C3D analog channels included) are read whole and released once
+/// each channel is at its work rate (fatigue_signals::prepare).
+pub fn read_prepared(
+    path: &Path,
+    read: &ReadOptions,
+    process: &ProcessOptions,
+) -> Result<PreparedCapture, AuthorError> {
+    if has_extension(path, "c3d") {
+        return Ok(PreparedCapture::from_capture(
+            &read_capture(path, read)?,
+            process,
+        )?);
+    }
+    Ok(fatigue_signals::readers::read_prepared(
+        path, read, process,
+    )?)
+}
+
+/// Condition a capture, holding a capture file no longer than [`read_prepared`] does.
 pub fn features_of(input: &CaptureInput, read: &ReadOptions) -> Result<Features, AuthorError> {
     let options = process_options(read);
     let prepared = match input {
-        CaptureInput::File(p) if has_extension(p, "c3d") => {
-            PreparedCapture::from_capture(&read_capture(p, read)?, &options)?
-        }
-        CaptureInput::File(p) => fatigue_signals::readers::read_prepared(p, read, &options)?,
+        CaptureInput::File(p) => read_prepared(p, read, &options)?,
         CaptureInput::InMemory { capture, .. } => PreparedCapture::from_capture(capture, &options)?,
     };
     Ok(fatigue_signals::process_prepared(&prepared, &options)?)

@@ -52,14 +52,14 @@ pub fn run(args: FeaturesArgs, verbosity: Verbosity) -> Result<i32, Failure> {
         ttl_threshold_v: args.ttl_threshold,
         ..Default::default()
     };
-    let capture = fatigue_author::pipeline::read_capture(&args.capture, &read)?;
     let process = fatigue_signals::ProcessOptions {
         ekg_channel: args.ekg_channel.clone(),
         ttl_threshold_v: args.ttl_threshold,
         exercise_s: args.exercise,
         ..Default::default()
     };
-    let features = fatigue_signals::process(&capture, &process)?;
+    let capture = fatigue_author::pipeline::read_prepared(&args.capture, &read, &process)?;
+    let features = fatigue_signals::process_prepared(&capture, &process)?;
     if args.json {
         println!(
             "{}",
