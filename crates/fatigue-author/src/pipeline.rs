@@ -343,19 +343,30 @@ const FLUSH_TEXTURE_SIZE: usize = 512;
 /// Run the whole job into `request.out`.
 pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
     let started = Instant::now();
-    // Only the features go on: a long capture file is never held at its recorded rate (an
-    // hour at 2048 Hz is hundreds of MB).
-    let features = features_of(&request.capture, &request.read_options)?;
-    with_pxr(|pxr| Ok(author_with(pxr, request, &features, started)))?
+    std::thread::scope(|scope| {
+        // Conditioning needs no Python: it runs on its own thread while pxr starts and
+        // reads the base. Only the features go on: a long capture file is never held at
+        // its recorded rate (an hour at 2048 Hz is hundreds of MB).
+        let conditioning = scope.spawn(|| features_of(&request.capture, &request.read_options));
+        with_pxr(|pxr| {
+            let character = fatigue_pxr::read_character(pxr, &request.base, None);
+            let features = fatigue_pxr::detached(pxr.py, || conditioning.join())
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            // A bad capture is reported before a bad base, as when they ran in turn.
+            Ok(features.and_then(|features| {
+                author_with(pxr, request, &features, character?, started)
+            }))
+        })?
+    })
 }
 
 fn author_with(
     pxr: &Pxr<'_>,
     request: &AuthorRequest,
     features: &Features,
+    character: Character,
     started: Instant,
 ) -> Result<AuthorSummary, AuthorError> {
-    let character = fatigue_pxr::read_character(pxr, &request.base, None)?;
     let offset_s = request
         .mocap_offset_s
         .or(features.mocap_start_s)
