@@ -353,9 +353,8 @@ pub fn author(request: &AuthorRequest) -> Result<AuthorSummary, AuthorError> {
             let features = fatigue_pxr::detached(pxr.py, || conditioning.join())
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             // A bad capture is reported before a bad base, as when they ran in turn.
-            Ok(features.and_then(|features| {
-                author_with(pxr, request, &features, character?, started)
-            }))
+            Ok(features
+                .and_then(|features| author_with(pxr, request, &features, character?, started)))
         })?
     })
 }
