@@ -137,23 +137,35 @@ pub fn plan_uses(
     Ok(uses)
 }
 
-/// QRS detection needs the EKG sampled at 51 Hz or more.
-fn check_ekg_rate(
+/// How conditioning holds a channel of `role`: its description (no samples) at the work
+/// rate, and the factor that takes it there. QRS detection needs the EKG sampled at 51 Hz
+/// or more.
+fn at_work_rate(
+    role: Role,
     channel: &Channel,
     options: &ProcessOptions,
     source: &std::path::Path,
-) -> Result<(), SignalError> {
-    if channel.rate_hz >= 2.0 * options.ekg_band_hz.1.min(25.0) + 1.0 {
-        return Ok(());
+) -> Result<(Channel, usize), SignalError> {
+    if role == Role::Ekg && channel.rate_hz < 2.0 * options.ekg_band_hz.1.min(25.0) + 1.0 {
+        return Err(SignalError::Channel {
+            path: source.to_path_buf(),
+            channel: channel.name.clone(),
+            message: format!(
+                "{} Hz is too slow for QRS detection (needs at least 51 Hz)",
+                channel.rate_hz
+            ),
+        });
     }
-    Err(SignalError::Channel {
-        path: source.to_path_buf(),
-        channel: channel.name.clone(),
-        message: format!(
-            "{} Hz is too slow for QRS detection (needs at least 51 Hz)",
-            channel.rate_hz
-        ),
-    })
+    let factor = decimation_factor(role, channel.rate_hz);
+    Ok((decimated_description(channel, factor), factor))
+}
+
+/// `channel` without its samples, at its rate divided by `factor`.
+fn decimated_description(channel: &Channel, factor: usize) -> Channel {
+    Channel {
+        rate_hz: channel.rate_hz / factor as f64,
+        ..channel.clone_without_samples()
+    }
 }
 
 /// One channel prepared as its samples arrive: repaired, then decimated.
@@ -176,20 +188,13 @@ impl ChannelPreparation {
         options: &ProcessOptions,
         source: &std::path::Path,
     ) -> Result<Self, SignalError> {
-        if role == Role::Ekg {
-            check_ekg_rate(channel, options, source)?;
-        }
-        let factor = decimation_factor(role, channel.rate_hz);
-        let described = channel.clone_without_samples();
+        let (at_work_rate, factor) = at_work_rate(role, channel, options, source)?;
         let repair = extent
             .check(channel.rate_hz, min_seconds(role))
-            .map(|()| StreamingRepair::new(described.clone(), extent));
+            .map(|()| StreamingRepair::new(channel.clone_without_samples(), extent));
         Ok(ChannelPreparation {
             role,
-            channel: Channel {
-                rate_hz: channel.rate_hz / factor as f64,
-                ..described
-            },
+            channel: at_work_rate,
             repair,
             decimator: Decimator::new(factor, channel.rate_hz),
         })
@@ -240,14 +245,7 @@ impl PreparedCapture {
         // The whole-channel repair and a decimator fed in pieces: what a streaming reader
         // gets sample by sample (the tests of quality and filters check both are equal).
         let prepare = |(role, channel): &(Role, &Channel)| {
-            if *role == Role::Ekg {
-                check_ekg_rate(channel, options, &capture.source)?;
-            }
-            let factor = decimation_factor(*role, channel.rate_hz);
-            let mut prepared = Channel {
-                rate_hz: channel.rate_hz / factor as f64,
-                ..channel.clone_without_samples()
-            };
+            let (mut prepared, factor) = at_work_rate(*role, channel, options, &capture.source)?;
             let repair = match quality::repair(channel, min_seconds(*role)) {
                 Ok(repaired) => {
                     let mut decimator = Decimator::new(factor, channel.rate_hz);
@@ -299,7 +297,7 @@ impl PreparedCapture {
             has_conditionable: capture
                 .channels
                 .iter()
-                .any(|c| !matches!(c.role, Role::Other | Role::Ttl)),
+                .any(|c| CONDITIONED.contains(&c.role)),
         })
     }
 
@@ -317,9 +315,8 @@ impl PreparedCapture {
 fn motion_reference(axis: &Channel) -> Channel {
     let factor = bvp::decimation_factor(axis.rate_hz);
     Channel {
-        rate_hz: axis.rate_hz / factor as f64,
         samples: crate::filters::decimate(&axis.samples, factor, axis.rate_hz),
-        ..axis.clone_without_samples()
+        ..decimated_description(axis, factor)
     }
 }
 
@@ -408,10 +405,7 @@ impl CapturePreparation {
         let mut prepared = Vec::new();
         let mut motion = Vec::new();
         let mut ttl_edge = None;
-        let has_conditionable = self
-            .channels
-            .iter()
-            .any(|c| !matches!(c.role, Role::Other | Role::Ttl));
+        let has_conditionable = self.channels.iter().any(|c| CONDITIONED.contains(&c.role));
         for (sink, channel) in self.sinks.into_iter().zip(self.channels) {
             match sink {
                 Sink::Prepare(p) => prepared.push(p.finish()),
@@ -419,9 +413,8 @@ impl CapturePreparation {
                 Sink::Motion(decimator) => {
                     let factor = bvp::decimation_factor(channel.rate_hz);
                     motion.push(Channel {
-                        rate_hz: channel.rate_hz / factor as f64,
                         samples: decimator.finish(),
-                        ..channel
+                        ..decimated_description(&channel, factor)
                     })
                 }
                 Sink::Drop => {}
